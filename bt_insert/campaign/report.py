@@ -90,6 +90,58 @@ def _plot_amplitude(rows, png):
     return save_figure(fig, png, 120)
 
 
+def estimate_errors(rows) -> dict[str, Any]:
+    """The robot's misalignment estimates against the ground truth, where a tree made them.
+
+    ``offset``: ``CenterOnSocket``'s socket offset (x, y) against the drawn one; ``tilt``: the
+    tool's tilt from the socket-axis estimate at the end of the screw-in (a tilt-compliant press
+    follows the socket) against the drawn tilt. Each: the pairs and the RMS error.
+    """
+    out: dict[str, Any] = {}
+    pairs = [((r["world.socket.offset_mm[0]"], r["world.socket.offset_mm[1]"]),
+              (r["centre_offset_x_mm"], r["centre_offset_y_mm"]))
+             for r in rows if r.get("centre_offset_x_mm") is not None and r.get("world.socket.offset_mm[0]") is not None]
+    if pairs:
+        true, est = (np.array([p[i] for p in pairs], dtype=float) for i in (0, 1))
+        out["offset"] = {"true": true, "est": est, "n": len(pairs),
+                         "rms_mm": float(np.sqrt(np.mean(np.sum((est - true) ** 2, axis=1))))}
+    tilts = [(r[TILT], r["tilt_deg"]) for r in rows if r.get("centre_offset_x_mm") is not None
+             and r.get(TILT) is not None and r.get("tilt_deg") is not None and r.get("engaged_turns", 0) >= 0.99]
+    if tilts:
+        t = np.array(tilts, dtype=float)
+        out["tilt"] = {"true": t[:, 0], "est": t[:, 1], "n": len(t),
+                       "rms_deg": float(np.sqrt(np.mean((t[:, 1] - t[:, 0]) ** 2)))}
+    return out
+
+
+def _plot_estimates(errors, png):
+    if not errors:
+        return None
+    plt = agg_pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(11.0, 3.4))
+    if "offset" in errors:
+        e = errors["offset"]
+        for ax, i, axis in ((axes[0], 0, "x"), (axes[1], 1, "y")):
+            ax.scatter(e["true"][:, i], e["est"][:, i], s=10)
+            lim = [min(e["true"][:, i].min(), e["est"][:, i].min()), max(e["true"][:, i].max(), e["est"][:, i].max())]
+            ax.plot(lim, lim, "k--", lw=1)
+            ax.set_xlabel(f"true socket offset {axis} [mm]")
+            ax.set_ylabel(f"estimate (chamfer probes) {axis} [mm]")
+            ax.set_title(f"RMS (x, y together) {e['rms_mm']:.2f} mm", fontsize=9)
+            ax.grid(alpha=0.3)
+    if "tilt" in errors:
+        e = errors["tilt"]
+        axes[2].scatter(e["true"], e["est"], s=10)
+        hi = max(float(e["true"].max()), float(e["est"].max()))
+        axes[2].plot([0, hi], [0, hi], "k--", lw=1)
+        axes[2].set_xlabel("true socket tilt [°]")
+        axes[2].set_ylabel("tool tilt after the screw-in [°]")
+        axes[2].set_title(f"RMS {e['rms_deg']:.2f}°", fontsize=9)
+        axes[2].grid(alpha=0.3)
+    fig.tight_layout()
+    return save_figure(fig, png, 120)
+
+
 def write_report(out: Path, rows: list[dict[str, Any]], summary: dict[str, Any]) -> Path:
     """Write ``report.md`` and its figures (``figures/``) into *out*."""
     figs = out / "figures"
@@ -141,6 +193,18 @@ def write_report(out: Path, rows: list[dict[str, Any]], summary: dict[str, Any])
     png = _plot_amplitude(rows, figs / "cue_amplitude.png")
     if png is not None:
         lines += ["## Cue amplitude against the misalignment", "", "![amplitude](figures/cue_amplitude.png)", ""]
+    errors = estimate_errors(rows)
+    png = _plot_estimates(errors, figs / "estimates.png")
+    if png is not None:
+        lines += ["## The misalignment estimates against the ground truth", ""]
+        if "offset" in errors:
+            lines.append(f"- Socket offset from the chamfer probes (`CenterOnSocket`): RMS error "
+                         f"{errors['offset']['rms_mm']:.2f} mm over {errors['offset']['n']} trials (x and y together; "
+                         "the estimate is the axis at the chamfer's height, so a tilted socket shifts it).")
+        if "tilt" in errors:
+            lines.append(f"- Socket tilt as the tool's tilt after a tilt-compliant screw-in: RMS error "
+                         f"{errors['tilt']['rms_deg']:.2f}° over {errors['tilt']['n']} trials that screwed in.")
+        lines += ["", "![estimates](figures/estimates.png)", ""]
     path = out / "report.md"
     path.write_text("\n".join(lines))
     return path

@@ -21,7 +21,7 @@ from typing import Any
 COLUMNS = ("trial", "tree", "seed", "status", "exit_code", "outcome", "true_success", "false_success", "defect",
            "cue_time_s", "turns_to_cue", "cue_amplitude_n", "max_abs_force_filt_n", "failure_leaf", "failure_limit",
            "failure_reason", "part_lateral_mm", "part_tilt_deg", "engaged_turns", "advance_ratio", "drift_mm",
-           "tilt_deg", "ratchets", "sim_time_s", "wall_time_s")
+           "tilt_deg", "centre_offset_x_mm", "centre_offset_y_mm", "ratchets", "attempts", "sim_time_s", "wall_time_s")
 #: Columns that depend on the machine, not on the draw (left out when runs are compared).
 TIMING = ("wall_time_s",)
 
@@ -62,11 +62,19 @@ def run_trial(spec_path: str, tree: str, trial: int, out: str, keep_logs: bool =
 
 def _row(summary: dict[str, Any], run_dir: Path) -> dict[str, Any]:
     events = [json.loads(line) for line in (run_dir / "events.jsonl").read_text().splitlines() if line.strip()]
-    results = {e.get("type"): e.get("result", {}) for e in events if e.get("event") == "leaf_result"}
+    finished = [e for e in events if e.get("event") == "leaf_result"]
+    # A leaf that ran more than once (a retried attempt, a back-out's back-spin): its last result,
+    # but the back-spin's last one that found the cue.
+    results = {e.get("type"): e.get("result", {}) for e in finished}
+    cues = [e.get("result", {}) for e in finished if e.get("type") == "BackspinUntilCue"
+            and "cue_t_s" in (e.get("result") or {})]
+    if cues:
+        results["BackspinUntilCue"] = cues[-1]
     spikes = [e for e in events if e.get("event") == "spike"]
     truth = summary.get("ground_truth") or {}
     failure = summary.get("failure") or {}
     backspin, engage = results.get("BackspinUntilCue", {}), results.get("EngageTurns", {})
+    centre = results.get("CenterOnSocket", {})  # the socket-offset estimate, where the tree centres
     status = summary["status"]
     return {
         "status": status, "exit_code": summary.get("exit_code"), "outcome": summary.get("outcome"),
@@ -82,7 +90,10 @@ def _row(summary: dict[str, Any], run_dir: Path) -> dict[str, Any]:
         "part_lateral_mm": truth.get("part_lateral_mm"), "part_tilt_deg": truth.get("part_tilt_deg"),
         "engaged_turns": summary.get("engaged_turns"), "advance_ratio": summary.get("advance_ratio"),
         "drift_mm": engage.get("drift_mm"), "tilt_deg": engage.get("tilt_deg"),
+        "centre_offset_x_mm": centre.get("offset_x_mm"), "centre_offset_y_mm": centre.get("offset_y_mm"),
         "ratchets": (backspin.get("ratchets") or 0) + (engage.get("ratchets") or 0),
+        # Touch-downs: 1 for a tree that tries once, more where a retry went round again.
+        "attempts": sum(1 for e in finished if e.get("type") == "DescendUntilForce"),
         "sim_time_s": summary.get("sim_time_s"),
     }
 

@@ -115,3 +115,23 @@ def test_help_shows_the_spec_format():
     out = done.stdout
     assert done.returncode == 0 and "trials: 200" in out and "disc [r_min, r_max]" in out
     assert "--engine {local,ray}" in out and "results.parquet" in out
+
+
+def test_the_report_scores_the_robots_misalignment_estimates_against_the_truth():
+    from bt_insert.campaign.report import estimate_errors
+
+    def row(true_xy, est_xy, tilt, tool_tilt, turns=1.0):
+        return {"world.socket.offset_mm[0]": true_xy[0], "world.socket.offset_mm[1]": true_xy[1],
+                "centre_offset_x_mm": est_xy[0], "centre_offset_y_mm": est_xy[1],
+                "world.socket.tilt_deg": tilt, "tilt_deg": tool_tilt, "engaged_turns": turns}
+
+    rows = [row((1.0, 0.0), (1.3, 0.4), 0.5, 0.8), row((0.0, -1.0), (0.0, -1.0), 1.0, 1.0),
+            # the screw-in stopped early: its tool tilt is no estimate of the socket's
+            row((0.5, 0.5), (0.5, 0.5), 0.2, 4.0, turns=0.3),
+            {"world.socket.offset_mm[0]": 0.2, "world.socket.offset_mm[1]": 0.0, "tilt_deg": 0.1}]  # no centring
+    errors = estimate_errors(rows)
+    assert errors["offset"]["n"] == 3
+    assert errors["offset"]["rms_mm"] == pytest.approx((0.5**2 / 3) ** 0.5)  # |(0.3, 0.4)| = 0.5 in one of three
+    assert errors["tilt"]["n"] == 2
+    assert errors["tilt"]["rms_deg"] == pytest.approx((0.3**2 / 2) ** 0.5)
+    assert estimate_errors([{"tilt_deg": 0.3}]) == {}  # a tree without CenterOnSocket estimates nothing here

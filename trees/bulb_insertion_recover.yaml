@@ -1,0 +1,73 @@
+# yaml-language-server: $schema=../schema/bt_insert.schema.json
+# The centred cue tree with recovery: when the screw-in does not look like a thread, back out
+# and try again, at most three attempts in all, then let go and retract either way.
+#
+# One attempt is trees/bulb_insertion_centred.yaml's screw-in: centre on the socket by touch,
+# touch down, back-spin to the cue, screw in free in tilt under EngageTurns' own check (advance
+# per turn against the lead, drift off the measured axis, the tool tipping over, the drive
+# torque). When any of it fails, the attempt's handler unscrews what was engaged (two back-spin
+# turns under a light press, no cue wanted) and lifts the bulb clear to the approach pose; the
+# retry then starts the next attempt from there, re-centring first. Built from the existing
+# composites only: retry around a cleanup, inside the outer cleanup that always releases.
+#
+#   bt-insert run trees/bulb_insertion_recover.yaml --set world.socket.offset_mm=[0.8,0.4] --set world.socket.tilt_deg=1.5
+
+name: bulb_insertion_recover
+
+params:
+  press_n: 10        # contact threshold and back-spin press (N)
+  range_n: 5         # cue threshold (N)
+  spin_deg_s: 60     # back-spin and screw-in speed (°/s)
+  attempts: 3        # screw-in attempts in all
+
+world:
+  robot: gen3              # robots/gen3; or drill (the rig)
+  tool: gripper            # gripper | mounted_body
+  pads: locking_adapter    # or flat
+  thread: {preset: e27}    # e27 | m50x3 | m55x4 | smooth, with overrides: starts, pitch_mm, ...
+  socket: {pos_m: [0.55, 0.0, 0.10], offset_mm: [0, 0], tilt_deg: 0}
+  sensor: {rate_hz: 1000, noise_n: 0.05}
+  control: {tilt_stiffness_nm_rad: 0}   # the screw-in's tilt compliance: damped only
+  seed: 0
+
+tree:
+  sequence:
+    name: Insert bulb
+    children:
+      - MoveTo: {target: bulb.pregrasp}
+      - MoveTo: {target: bulb.grasp, speed_mm_s: 30}
+      - GraspWithAdapter: {force_n: 40}
+      - MoveTo: {target: bulb.lift}
+      - MoveTo: {target: socket.approach}
+      - cleanup:
+          name: Screw in then let go
+          on_success: true          # a "finally": release and retract in every case
+          body:
+            retry:
+              attempts: $attempts
+              child:
+                cleanup:
+                  name: One attempt
+                  body:
+                    sequence:
+                      name: Screw in
+                      children:
+                        - CenterOnSocket: {probes: 6, rounds: 2}
+                        - DescendUntilForce: {force_n: $press_n, speed_mm_s: 5, max_travel_mm: 40}
+                        - BackspinUntilCue:
+                            press_n: $press_n
+                            speed_deg_s: $spin_deg_s
+                            cutoff_hz: 10
+                            range_n: $range_n
+                            window_ms: 100
+                            max_turns: 2
+                        - EngageTurns: {turns: 1, speed_deg_s: $spin_deg_s, max_drift_mm: 0.8, max_tilt_deg: 2.5}
+                  handler:
+                    sequence:
+                      name: Back out
+                      children:
+                        # Unscrew what was engaged (at most the one turn and the cue's drop).
+                        - BackspinUntilCue: {press_n: 2, speed_deg_s: $spin_deg_s, max_turns: 2, stop_on_cue: false}
+                        - MoveTo: {target: socket.approach, speed_mm_s: 10}
+          handler:
+            Release: {retract_mm: 60}
