@@ -66,8 +66,10 @@ tree:
                     sequence:
                       name: Back out
                       children:
-                        # Unscrew what was engaged (at most the one turn and the cue's drop).
-                        - BackspinUntilCue: {press_n: 2, speed_deg_s: $spin_deg_s, max_turns: 2, stop_on_cue: false}
+                        # Unscrew what was engaged (at most the one turn and the cue's drop) under a
+                        # light press, which unloads a jam first: its ceiling is above the jam's
+                        # force (≈ 100 N measured) or the back-out could never start.
+                        - BackspinUntilCue: {press_n: 2, speed_deg_s: $spin_deg_s, max_turns: 2, stop_on_cue: false, force_ceiling_n: 150}
                         - MoveTo: {target: socket.approach, speed_mm_s: 10}
           handler:
             Release: {retract_mm: 60}

@@ -1,9 +1,11 @@
-"""Benchmark: the bulb-insertion tree with the socket off its nominal pose, and where the bulb ends.
+"""Benchmark: the bulb trees with the socket off its nominal pose, and where the bulb ends.
 
-Runs ``trees/bulb_insertion.yaml`` (the grasped bulb, not the rigid mounted body of
-``bench cell --grid``) with the socket aligned, 1 mm / 1° off, and 1.3/−0.9 mm / 1.5° off, and
-reports the tree's status beside the ground truth (the bulb's lateral offset from the socket
-axis and its tilt, after release). Ground truth is evaluation only: nothing in the tree sees it.
+Runs ``trees/bulb_insertion.yaml`` (the cue tree) and ``trees/bulb_insertion_centred.yaml``
+(centring by touch first, screwing in free in tilt) — the grasped bulb, not the rigid mounted
+body of ``bench cell --grid`` — with the socket aligned, 1 mm / 1° off, and 1.3/−0.9 mm / 1.5°
+off, and reports each tree's status beside the ground truth (the outcome, the bulb's lateral
+offset from the socket axis and its tilt, after release). Ground truth is evaluation only:
+nothing in the trees sees it. Three fixed cases, not a rate: ``bt-insert campaign`` gives rates.
 
 ``bt-insert bench misaligned [--json]``.
 """
@@ -26,26 +28,30 @@ CASES = (
 )
 
 
+TREES = ("bulb_insertion.yaml", "bulb_insertion_centred.yaml")
+
+
 def run(root: str | Path | None = None) -> dict:
-    tree = str(tree_path(root, "bulb_insertion.yaml"))
     rows = []
     with tempfile.TemporaryDirectory() as out:
-        for label, offset, tilt in CASES:
-            sets = [f"world.socket.offset_mm=[{offset[0]},{offset[1]}]", f"world.socket.tilt_deg={tilt}"]
-            spec = load_tree(tree, sets=sets)
-            result = TreeRunner(spec, RunOptions(out=str(Path(out) / label.replace("/", "_")), quiet=True),
-                                Console(io.StringIO(), quiet=True)).run()
-            truth = result.summary.get("ground_truth") or {}
-            rows.append({"case": label, "set": sets, "status": result.status,
-                         "part_lateral_mm": truth.get("part_lateral_mm"), "part_tilt_deg": truth.get("part_tilt_deg"),
-                         "part_in_socket": truth.get("part_in_socket")})
-    return {"tree": "trees/bulb_insertion.yaml", "cases": rows}
+        for name in TREES:
+            tree = str(tree_path(root, name))
+            for label, offset, tilt in CASES:
+                sets = [f"world.socket.offset_mm=[{offset[0]},{offset[1]}]", f"world.socket.tilt_deg={tilt}"]
+                spec = load_tree(tree, sets=sets)
+                run_dir = Path(out) / f"{name[:-5]}-{label.replace('/', '_')}"
+                result = TreeRunner(spec, RunOptions(out=str(run_dir), quiet=True), Console(io.StringIO(), quiet=True)).run()
+                truth = result.summary.get("ground_truth") or {}
+                rows.append({"tree": f"trees/{name}", "case": label, "set": sets, "status": result.status,
+                             "outcome": result.summary.get("outcome"), "part_lateral_mm": truth.get("part_lateral_mm"),
+                             "part_tilt_deg": truth.get("part_tilt_deg"), "part_in_socket": truth.get("part_in_socket")})
+    return {"trees": [f"trees/{name}" for name in TREES], "cases": rows}
 
 
 def report(out: dict) -> str:
-    lines = [f"{out['tree']} with the socket off its nominal pose (ground truth after release):",
-             f"  {'case':22} {'status':8} {'lateral mm':>10} {'tilt °':>7}  in socket"]
+    lines = ["The bulb trees with the socket off its nominal pose (ground truth after release):",
+             f"  {'tree':34} {'case':20} {'status':8} {'outcome':15} {'lateral mm':>10} {'tilt °':>7}"]
     for r in out["cases"]:
-        lines.append(f"  {r['case']:22} {r['status']:8} {r['part_lateral_mm']:10.2f} {r['part_tilt_deg']:7.2f}  "
-                     f"{r['part_in_socket']}")
+        lines.append(f"  {r['tree']:34} {r['case']:20} {r['status']:8} {str(r['outcome']):15} "
+                     f"{r['part_lateral_mm']:10.2f} {r['part_tilt_deg']:7.2f}")
     return "\n".join(lines)

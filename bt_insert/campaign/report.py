@@ -159,7 +159,15 @@ def write_report(out: Path, rows: list[dict[str, Any]], summary: dict[str, Any])
         rate = s["true_success_rate"]
         lines.append(f"| {tree} | {s['trials']} | {s['true_successes']} ({rate:.1%}) | {lo:.1%} – {hi:.1%} | "
                      f"{s['status_success']} | **{s['false_success']}** | {s['defects']} |")
-    lines += ["", "## Status against the ground truth", "",
+    lines += ["", "| tree | bad starts caught | false alarms | retried | recovered |", "|---|---|---|---|---|"]
+    for tree, s in summary["trees"].items():
+        if "bad_starts" in s:  # a summary written before these counts existed has none
+            lines.append(f"| {tree} | {s['bad_starts_caught']} of {s['bad_starts']} | {s['false_alarms']} | "
+                         f"{s['retried']} | {s['recovered']} of {s['retried']} |")
+    lines += ["", "A bad start ends `cross_threaded` or `jammed`; it is caught when the tree did not report SUCCESS "
+              "on it. A false alarm is a tree giving up on a part that is in fact threaded. Retried: touched down "
+              "more than once; recovered: retried and truly threaded at the end.",
+              "", "## Status against the ground truth", "",
               "Rows: what the tree reported; columns: what really happened (the simulator's outcome). A false "
               "success is a SUCCESS row outside `threaded`.", ""]
     outcomes = sorted({str(r.get("outcome")) for r in rows})

@@ -7,8 +7,9 @@ The summary gives, per tree, the true-success rate with its Wilson 95 % interval
     \frac{\hat p + \frac{z^2}{2n} \pm z\sqrt{\frac{\hat p(1-\hat p)}{n} + \frac{z^2}{4n^2}}}{1 + \frac{z^2}{n}},
     \qquad z = 1.96,
 
-the false successes (status SUCCESS, outcome not ``threaded``), the defects (exit 3) and the
-count of each outcome.
+the false successes (status SUCCESS, outcome not ``threaded``), the defects (exit 3), the
+count of each outcome, and the verdicts against the truth: bad starts caught, false alarms
+(a threaded part given up on), trials retried and recovered.
 
 Example:
     >>> lo, hi = wilson_interval(95, 100)
@@ -82,8 +83,29 @@ def summarize(rows: list[dict[str, Any]], trees: list[str]) -> dict[str, Any]:
             "false_success": sum(1 for r in mine if r.get("false_success")),
             "defects": sum(1 for r in mine if r.get("defect")),
             "outcomes": dict(Counter(str(r.get("outcome")) for r in mine).most_common()),
+            **_honesty(mine),
         }
     return out
+
+
+#: Outcomes of a bad start: the part went in off its thread, or stuck.
+BAD_STARTS = ("cross_threaded", "jammed")
+
+
+def _honesty(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """How a tree's verdicts line up with the truth, and what its retries bought.
+
+    A bad start (``cross_threaded``, ``jammed`` at the end) is *caught* when the tree did not
+    report SUCCESS on it; a *false alarm* is a tree that gave up on a part that really is
+    threaded; a trial is *retried* when it touched down more than once, *recovered* when it was
+    retried and ends truly threaded.
+    """
+    bad = [r for r in rows if r.get("outcome") in BAD_STARTS]
+    caught = sum(1 for r in bad if r.get("status") != "SUCCESS")
+    retried = [r for r in rows if (r.get("attempts") or 0) > 1]
+    return {"bad_starts": len(bad), "bad_starts_caught": caught,
+            "false_alarms": sum(1 for r in rows if r.get("status") != "SUCCESS" and r.get("outcome") == "threaded"),
+            "retried": len(retried), "recovered": sum(1 for r in retried if r.get("true_success"))}
 
 
 def write_summary(path: Path, per_tree: dict[str, Any], meta: dict[str, Any]) -> dict[str, Any]:

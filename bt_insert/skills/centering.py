@@ -93,7 +93,7 @@ class CenterOnSocket(Skill):
 
     def _go(self, ctx: SkillContext, pose: Pose, phase: str) -> None:
         self._phase, self._target = phase, pose
-        ctx.robot.move_to(pose, self.move_speed_m_s, math.radians(90.0))
+        ctx.robot.move_to(pose, self.move_speed_m_s, math.radians(60.0))  # within the wrist's 70°/s
 
     def _probe_pose(self, k: int) -> Pose:
         c = self._centre
@@ -119,6 +119,10 @@ class CenterOnSocket(Skill):
             return Status.RUNNING
         if phase == "centre":
             return Status.SUCCESS
+        if phase == "back":
+            nxt = self._probe_pose(self._k) if self._k < self.probes else self._centre
+            self._go(ctx, nxt, "orient" if self._k < self.probes else "return")
+            return Status.RUNNING
         if phase in ("lower", "return"):
             if self._k == self.probes and self._round < self.rounds:
                 # Again from the first round's centre: a probe set starting on the axis is unbiased.
@@ -153,8 +157,10 @@ class CenterOnSocket(Skill):
             ctx.event("probe", round=self._round, k=self._k, angle_deg=round(math.degrees(self._angles[self._k]), 1),
                       travel_mm=round(travel * 1e3, 3))
             self._k += 1
-            nxt = self._probe_pose(self._k) if self._k < self.probes else self._centre
-            self._go(ctx, nxt, "orient" if self._k < self.probes else "return")
+            # Straight back off the funnel first, turning only once clear: a part that turns while
+            # its ridge still touches the funnel screws itself against it (50 N measured) and is
+            # knocked over in the grasp, which biases every later contact.
+            self._go(ctx, Pose(self._centre.pos_m.copy(), state.tool.rot.copy()), "back")
         elif travel > self.max_probe_m:
             return self._fail(ctx, Failure(
                 f"no chamfer: probe {self._k + 1} of {self.probes} travelled {travel * 1e3:.1f} mm without a "

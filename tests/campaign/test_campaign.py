@@ -135,3 +135,20 @@ def test_the_report_scores_the_robots_misalignment_estimates_against_the_truth()
     assert errors["tilt"]["n"] == 2
     assert errors["tilt"]["rms_deg"] == pytest.approx((0.3**2 / 2) ** 0.5)
     assert estimate_errors([{"tilt_deg": 0.3}]) == {}  # a tree without CenterOnSocket estimates nothing here
+
+
+def test_the_summary_counts_bad_starts_caught_false_alarms_and_recoveries():
+    from bt_insert.campaign.results import summarize
+
+    def row(status, outcome, attempts=1):
+        return {"tree": "t", "trial": 0, "status": status, "outcome": outcome, "attempts": attempts,
+                "true_success": status == "SUCCESS" and outcome == "threaded",
+                "false_success": status == "SUCCESS" and outcome != "threaded"}
+
+    rows = [row("FAILURE", "cross_threaded"), row("SUCCESS", "cross_threaded"), row("FAILURE", "jammed", 3),
+            row("FAILURE", "threaded"),  # gave up on a threaded bulb: a false alarm
+            row("SUCCESS", "threaded", 2), row("FAILURE", "not_engaged", 3), row("SUCCESS", "threaded")]
+    s = summarize(rows, ["t"])["t"]
+    assert (s["bad_starts"], s["bad_starts_caught"]) == (3, 2)
+    assert s["false_alarms"] == 1 and s["false_success"] == 1
+    assert (s["retried"], s["recovered"]) == (3, 1)

@@ -161,3 +161,19 @@ def test_grasp_holds_five_times_the_backspin_torque(pads):
     # project's grasp requirement, not a measured band: a click's raw torque peaks above the
     # 10 Hz-filtered value, and a real grasp's friction scatters.
     assert breakaway >= 5.0 * thread_torque
+
+
+def test_a_turn_asked_faster_than_the_wrist_keeps_the_tool_on_its_axis():
+    # Gen3's joint 7 turns at most 1.22 rad/s; a move_to asking 90°/s about the tool axis used
+    # to hand the excess to the shoulder and elbow, and the tool wandered 3.5 mm sideways.
+    run = make_cell(tool="mounted_body")
+    cell = run.cell
+    start = cell.state().tool
+    turned = Pose(start.pos_m.copy(), start.rot @ np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]))
+    cell.move_to(turned, 0.02, math.radians(90.0))
+    worst = 0.0
+    for _ in range(150):  # 1.5 s: the 90° turn at the wrist's limit takes ≈ 1.4 s
+        cell.advance(0.01)
+        worst = max(worst, float(np.linalg.norm(cell.state().tool.pos_m - start.pos_m)))
+    assert worst < 0.3e-3, f"the tool wandered {worst * 1e3:.2f} mm while turning"
+    assert cell.state().tool.error_to(turned)[1] < math.radians(1.0)
