@@ -1,7 +1,7 @@
 # yaml-language-server: $schema=../schema/bt_insert.schema.json
 # The cue tree for a socket that is not where the model says: find its axis by touch first.
 #
-# As trees/bulb_insertion.yaml, with two additions for a misplaced socket:
+# As trees/bulb_insertion.yaml, with three changes for a misplaced socket:
 # - CenterOnSocket probes the socket's lead-in chamfer from inside (6 directions, 2 rounds),
 #   fits a circle and moves the bulb onto the measured axis; the estimate is published for the
 #   screw-in to check itself against.
@@ -10,6 +10,9 @@
 #   crooked in it. The check then allows the tool to tilt by up to 2.5° from the vertical (a
 #   socket up to 2° off), fails past it (a tool tipping over within a quarter turn is a bad start,
 #   not a tilted socket), and fails if the tool leaves the measured axis by 0.8 mm.
+# - Two turns in, not one: the thread's flanks pull a part that started a little crooked onto
+#   the socket's axis as it goes deeper (band trial 4: 0.68 mm / 1.06° off after one turn, a
+#   false success; 0.34 mm / 0.54° after two).
 # Measured on the same draws as the cue tree: docs/campaigns/band_1mm_1deg/report.md.
 #
 #   bt-insert run trees/bulb_insertion_centred.yaml --set world.socket.offset_mm=[0.6,-0.4] --set world.socket.tilt_deg=0.8
@@ -56,6 +59,6 @@ tree:
                     range_n: $range_n
                     window_ms: 100
                     max_turns: 2
-                - EngageTurns: {turns: 1, speed_deg_s: $spin_deg_s, max_drift_mm: 0.8, max_tilt_deg: 2.5}
+                - EngageTurns: {turns: 2, speed_deg_s: $spin_deg_s, max_drift_mm: 0.8, max_tilt_deg: 2.5}
           handler:
             Release: {retract_mm: 60}

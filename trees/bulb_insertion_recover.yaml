@@ -5,7 +5,7 @@
 # One attempt is trees/bulb_insertion_centred.yaml's screw-in: centre on the socket by touch,
 # touch down, back-spin to the cue, screw in free in tilt under EngageTurns' own check (advance
 # per turn against the lead, drift off the measured axis, the tool tipping over, the drive
-# torque). When any of it fails, the attempt's handler unscrews what was engaged (two back-spin
+# torque). When any of it fails, the attempt's handler unscrews what was engaged (three back-spin
 # turns under a light press, no cue wanted) and lifts the bulb clear to the approach pose; the
 # retry then starts the next attempt from there, re-centring first. Built from the existing
 # composites only: retry around a cleanup, inside the outer cleanup that always releases.
@@ -61,15 +61,15 @@ tree:
                             range_n: $range_n
                             window_ms: 100
                             max_turns: 2
-                        - EngageTurns: {turns: 1, speed_deg_s: $spin_deg_s, max_drift_mm: 0.8, max_tilt_deg: 2.5}
+                        - EngageTurns: {turns: 2, speed_deg_s: $spin_deg_s, max_drift_mm: 0.8, max_tilt_deg: 2.5}
                   handler:
                     sequence:
                       name: Back out
                       children:
-                        # Unscrew what was engaged (at most the one turn and the cue's drop) under a
+                        # Unscrew what was engaged (at most the two turns and the cue's drop) under a
                         # light press, which unloads a jam first: its ceiling is above the jam's
                         # force (≈ 100 N measured) or the back-out could never start.
-                        - BackspinUntilCue: {press_n: 2, speed_deg_s: $spin_deg_s, max_turns: 2, stop_on_cue: false, force_ceiling_n: 150}
+                        - BackspinUntilCue: {press_n: 2, speed_deg_s: $spin_deg_s, max_turns: 3, stop_on_cue: false, force_ceiling_n: 150}
                         - MoveTo: {target: socket.approach, speed_mm_s: 10}
           handler:
             Release: {retract_mm: 60}

@@ -152,3 +152,14 @@ def test_the_summary_counts_bad_starts_caught_false_alarms_and_recoveries():
     assert (s["bad_starts"], s["bad_starts_caught"]) == (3, 2)
     assert s["false_alarms"] == 1 and s["false_success"] == 1
     assert (s["retried"], s["recovered"]) == (3, 1)
+
+
+@pytest.mark.parametrize("spec", sorted((Path(__file__).parents[2] / "campaigns").glob("*.yaml")), ids=lambda p: p.stem)
+def test_every_shipped_campaign_loads_and_its_draws_make_valid_trees(spec):
+    from bt_insert.tree import load_tree
+
+    campaign = load_campaign(spec)
+    assert campaign.trials >= 50 and len(campaign.trees) >= 1
+    for trial in (0, campaign.trials - 1):
+        for tree in campaign.trees.values():
+            load_tree(tree, sets=campaign.sets(trial))  # raises, with file and line, on a bad key or value

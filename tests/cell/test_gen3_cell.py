@@ -177,3 +177,20 @@ def test_a_turn_asked_faster_than_the_wrist_keeps_the_tool_on_its_axis():
         worst = max(worst, float(np.linalg.norm(cell.state().tool.pos_m - start.pos_m)))
     assert worst < 0.3e-3, f"the tool wandered {worst * 1e3:.2f} mm while turning"
     assert cell.state().tool.error_to(turned)[1] < math.radians(1.0)
+
+
+def test_centring_by_touch_puts_the_bulb_on_a_misplaced_sockets_axis():
+    from bt_insert.benchmarks.procedures import grasp_bulb, ok
+    from bt_insert.skills import CenterOnSocket
+
+    run = make_cell(socket={"offset_mm": [0.8, -0.5]})
+    grasp_bulb(run)
+    nominal = run.cell.named_targets()["socket.approach"]
+    ok(run, MoveTo(nominal))
+    ok(run, CenterOnSocket(probes=6, rounds=2))
+    axis = run.ctx.knowledge["socket_axis"]  # what the robot found, from its own kinematics
+    np.testing.assert_allclose((axis.pos_m - nominal.pos_m)[:2] * 1e3, [0.8, -0.5], atol=0.3)
+    truth = run.cell.ground_truth()  # evaluation only
+    # measured 0.2 mm and 0.1°; before the wrist-speed cap the turns between probes knocked the
+    # bulb over in the grasp (0.6°) and it ended 0.7 mm off with the socket on its nominal pose
+    assert truth["part_lateral_mm"] < 0.4 and truth["part_tilt_deg"] < 0.4
