@@ -58,6 +58,7 @@ class CenterOnSocketLeaf(SkillLeaf, tag="CenterOnSocket"):
     """
 
     SKILL = CenterOnSocket
+    INTERNAL = frozenset({"nominal_target"})  # the estimate's reference, not a tuning knob
     PARAMS = {
         "lower_mm": ParamInfo(float, "lower the part this far along the tool axis before probing", maximum=100,
                               minimum=0),
@@ -74,9 +75,10 @@ class CenterOnSocketLeaf(SkillLeaf, tag="CenterOnSocket"):
         "timeout_s": timeout_param(),
     }
     OUTPUTS = {
-        "offset_x_mm": OutputInfo("offset_x_mm", "the socket's axis from the start pose, world x"),
+        "offset_x_mm": OutputInfo("offset_x_mm", "the socket's axis found, from the model's (socket.approach), world x"),
         "offset_y_mm": OutputInfo("offset_y_mm", "... world y"),
         "offset_mm": OutputInfo("offset_mm", "... its distance"),
+        "moved_mm": OutputInfo("moved_mm", "how far the tool moved from where it started to the axis found"),
         "radius_mm": OutputInfo("radius_mm", "the fitted circle's radius (clearance to the chamfer)"),
         "residual_mm": OutputInfo("residual_mm", "the worst contact's distance from the circle"),
     }

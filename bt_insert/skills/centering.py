@@ -54,6 +54,9 @@ def fit_circle(points: list[np.ndarray]) -> tuple[np.ndarray, float, float]:
 class CenterOnSocket(Skill):
     """Lower the part to just above the thread, probe the chamfer, move onto the fitted centre.
 
+    Result: ``offset_x_mm``, ``offset_y_mm`` — the measured socket axis against the cell model's
+    (the named target ``nominal_target``) — and ``moved_mm``, how far the tool moved to reach it.
+
     Limits: each probe stops at ``max_probe_mm`` of travel without a contact (FAILURE: "no
     chamfer"), the fitted centre must lie within ``max_offset_mm`` of where the tool started and
     the contacts on a circle within ``max_residual_mm``, the force ceiling and the timeout.
@@ -64,8 +67,9 @@ class CenterOnSocket(Skill):
     def __init__(self, lower_mm: float = 12.0, probes: int = 6, rounds: int = 2, probe_speed_mm_s: float = 8.0,
                  contact_n: float = 1.5, max_probe_mm: float = 8.0, max_offset_mm: float = 3.0,
                  max_residual_mm: float = 0.6, move_speed_mm_s: float = 20.0, settle_s: float = 0.1,
-                 force_ceiling_n: float = 40.0, timeout_s: float = 60.0):
+                 force_ceiling_n: float = 40.0, timeout_s: float = 60.0, nominal_target: str = "socket.approach"):
         super().__init__()
+        self.nominal_target = nominal_target  # the named target on the model's socket axis
         self.lower_m = lower_mm * 1e-3
         self.probes = int(probes)
         self.rounds = int(rounds)
@@ -174,7 +178,13 @@ class CenterOnSocket(Skill):
         start = self._start_pose
         offset = np.array([centre[0] - start.pos_m[0], centre[1] - start.pos_m[1], 0.0])
         size = float(np.linalg.norm(offset))
-        self.result = {"offset_x_mm": offset[0] * 1e3, "offset_y_mm": offset[1] * 1e3, "offset_mm": size * 1e3,
+        # The estimate is reported against the cell model's socket axis, not against where the
+        # approach stopped: a move ends within its tolerance (0.6 mm short, measured), and that
+        # residue is the robot's, not the socket's.
+        nominal = ctx.robot.named_targets().get(self.nominal_target, start)
+        estimate = np.array([centre[0] - nominal.pos_m[0], centre[1] - nominal.pos_m[1]])
+        self.result = {"offset_x_mm": estimate[0] * 1e3, "offset_y_mm": estimate[1] * 1e3,
+                       "offset_mm": float(np.linalg.norm(estimate)) * 1e3, "moved_mm": size * 1e3,
                        "radius_mm": radius * 1e3, "residual_mm": worst * 1e3, "probes": len(self._contacts)}
         if worst > self.max_residual_m:
             return self._fail(ctx, Failure(f"the contacts lie off a circle by {worst * 1e3:.2f} mm "
@@ -186,8 +196,8 @@ class CenterOnSocket(Skill):
                                            size * 1e3, self.max_offset_m * 1e3))
         axis = Pose(start.pos_m + offset, start.rot.copy())
         ctx.knowledge["socket_axis"] = axis
-        ctx.event("centred", offset_x_mm=round(offset[0] * 1e3, 3), offset_y_mm=round(offset[1] * 1e3, 3),
-                  radius_mm=round(radius * 1e3, 3), residual_mm=round(worst * 1e3, 3))
+        ctx.event("centred", offset_x_mm=round(estimate[0] * 1e3, 3), offset_y_mm=round(estimate[1] * 1e3, 3),
+                  moved_mm=round(size * 1e3, 3), radius_mm=round(radius * 1e3, 3), residual_mm=round(worst * 1e3, 3))
         self._go(ctx, axis, "centre")
         return Status.RUNNING
 

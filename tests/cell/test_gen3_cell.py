@@ -186,10 +186,16 @@ def test_centring_by_touch_puts_the_bulb_on_a_misplaced_sockets_axis():
     run = make_cell(socket={"offset_mm": [0.8, -0.5]})
     grasp_bulb(run)
     nominal = run.cell.named_targets()["socket.approach"]
-    ok(run, MoveTo(nominal))
-    ok(run, CenterOnSocket(probes=6, rounds=2))
+    # The approach stops short, as a move within its tolerance does (0.6 mm in the band campaign):
+    # the estimate must be the socket's offset from the model, not from where the approach ended.
+    ok(run, MoveTo(nominal.translated([-0.4e-3, 0.4e-3, 0.0])))
+    centring = CenterOnSocket(probes=6, rounds=2)
+    ok(run, centring)
     axis = run.ctx.knowledge["socket_axis"]  # what the robot found, from its own kinematics
     np.testing.assert_allclose((axis.pos_m - nominal.pos_m)[:2] * 1e3, [0.8, -0.5], atol=0.3)
+    estimate = [centring.result["offset_x_mm"], centring.result["offset_y_mm"]]
+    np.testing.assert_allclose(estimate, (axis.pos_m - nominal.pos_m)[:2] * 1e3, atol=1e-6)
+    assert centring.result["moved_mm"] > 0.9  # from (-0.4, 0.4) to about (0.8, -0.5)
     truth = run.cell.ground_truth()  # evaluation only
     # measured 0.2 mm and 0.1°; before the wrist-speed cap the turns between probes knocked the
     # bulb over in the grasp (0.6°) and it ended 0.7 mm off with the socket on its nominal pose
