@@ -36,7 +36,9 @@ def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, flo
     centre = p + z * z / (2 * n)
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
     denom = 1 + z * z / n
-    return (max(0.0, (centre - half) / denom), min(1.0, (centre + half) / denom))
+    # At 0 or n successes one end is exactly p in exact arithmetic; rounding can put it a hair
+    # past p (0 of 11 gave a lower end of 1e-17), which a plot's error bar refuses.
+    return (min(p, max(0.0, (centre - half) / denom)), max(p, min(1.0, (centre + half) / denom)))
 
 
 def ordered_columns(rows: list[dict[str, Any]]) -> list[str]:

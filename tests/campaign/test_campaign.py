@@ -163,3 +163,26 @@ def test_every_shipped_campaign_loads_and_its_draws_make_valid_trees(spec):
     for trial in (0, campaign.trials - 1):
         for tree in campaign.trees.values():
             load_tree(tree, sets=campaign.sets(trial))  # raises, with file and line, on a bad key or value
+
+
+def test_the_wilson_interval_holds_the_rate_at_none_and_all():
+    # 0 of 11 once gave a lower end of 1e-17 > 0, and the report's error bars crashed on it
+    for n in range(1, 300):
+        for k in (0, n):
+            lo, hi = wilson_interval(k, n)
+            assert lo <= k / n <= hi
+
+
+def test_the_report_plots_a_tree_that_never_threads(tmp_path):
+    from bt_insert.campaign.report import write_report
+    from bt_insert.campaign.results import summarize
+
+    rows = [{"tree": tree, "trial": i, "status": "FAILURE", "outcome": "cross_threaded", "attempts": 1,
+             "true_success": tree == "good" and i % 2 == 0, "false_success": False,
+             "world.socket.offset_mm|r": i // 11 + 0.5, "world.socket.tilt_deg": i // 11 + 0.5}
+            for tree in ("good", "never") for i in range(55)]  # five bins of 11: 0 of 11 is the case that crashed
+    summary = {"name": "zero", "spec": "zero.yaml", "engine": "local", "workers": 1, "wall_time_s": 1.0,
+               "trials_per_tree": 55, "seed": 0, "trees": summarize(rows, ["good", "never"])}
+    report = write_report(tmp_path, rows, summary).read_text()
+    assert "| never | 55 | 0 (0.0%)" in report
+    assert (tmp_path / "figures" / "success_vs_offset.png").stat().st_size > 0
