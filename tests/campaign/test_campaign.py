@@ -182,7 +182,9 @@ def test_the_report_plots_a_tree_that_never_threads(tmp_path):
              "world.socket.offset_mm|r": i // 11 + 0.5, "world.socket.tilt_deg": i // 11 + 0.5}
             for tree in ("good", "never") for i in range(55)]  # five bins of 11: 0 of 11 is the case that crashed
     summary = {"name": "zero", "spec": "zero.yaml", "engine": "local", "workers": 1, "wall_time_s": 1.0,
-               "trials_per_tree": 55, "seed": 0, "trees": summarize(rows, ["good", "never"])}
+               "trials_per_tree": 55, "seed": 0, "trees": summarize(rows, ["good", "never"]),
+               "trials_run": 0, "trials_resumed": 110}
     report = write_report(tmp_path, rows, summary).read_text()
     assert "| never | 55 | 0 (0.0%)" in report
+    assert "1 s wall for 0 trial runs, 110 more resumed from an earlier run" in report  # not "1 s" for all
     assert (tmp_path / "figures" / "success_vs_offset.png").stat().st_size > 0
