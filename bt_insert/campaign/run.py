@@ -101,7 +101,9 @@ def run_campaign(spec_path: str | Path, out: str | Path, *, workers: int | None 
     meta = {"name": spec.name, "description": spec.description, "spec": str(spec_path), "seed": spec.seed,
             "trials_per_tree": spec.trials, "engine": engine, "workers": workers, "address": address,
             "wall_time_s": round(wall, 1), "trials_run": len(tasks), "trials_resumed": len(done),
-            "cpu_time_s": round(sum(r.get("wall_time_s") or 0.0 for r in rows), 1), **provenance()}
+            "trial_wall_time_s": round(sum(r.get("wall_time_s") or 0.0 for r in rows), 1),
+            "cpu_time_s": round(sum(r.get("cpu_time_s") or 0.0 for r in rows), 1),
+            "peak_rss_mb": max((r.get("peak_rss_mb") or 0.0 for r in rows), default=0.0), **provenance()}
     summary = write_summary(out / "summary.json", summarize(rows, list(spec.trees)), meta)
     write_report(out, rows, summary)
     return summary

@@ -21,9 +21,17 @@ from typing import Any
 COLUMNS = ("trial", "tree", "seed", "status", "exit_code", "outcome", "true_success", "false_success", "defect",
            "cue_time_s", "turns_to_cue", "cue_amplitude_n", "max_abs_force_filt_n", "failure_leaf", "failure_limit",
            "failure_reason", "part_lateral_mm", "part_tilt_deg", "engaged_turns", "advance_ratio", "drift_mm",
-           "tilt_deg", "centre_offset_x_mm", "centre_offset_y_mm", "ratchets", "attempts", "sim_time_s", "wall_time_s")
+           "tilt_deg", "centre_offset_x_mm", "centre_offset_y_mm", "ratchets", "attempts", "sim_time_s", "wall_time_s", "cpu_time_s", "peak_rss_mb")
 #: Columns that depend on the machine, not on the draw (left out when runs are compared).
-TIMING = ("wall_time_s",)
+TIMING = ("wall_time_s", "cpu_time_s", "peak_rss_mb")
+
+
+def _peak_rss_mb() -> float:
+    import resource
+    import sys
+
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return peak / 2**20 if sys.platform == "darwin" else peak / 1024  # bytes on macOS, KiB on Linux
 
 
 def trial_dir(out: Path, tree: str, trial: int) -> Path:
@@ -41,7 +49,7 @@ def run_trial(spec_path: str, tree: str, trial: int, out: str, keep_logs: bool =
     values = spec.draw(trial)
     run_dir = trial_dir(Path(out), tree, trial)
     run_dir.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     base = {"trial": trial, "tree": tree, "seed": int(values["world.seed"]), **_flatten(values)}
     try:
         tree_spec = load_tree(spec.trees[tree], sets=spec.sets(trial))
@@ -53,6 +61,10 @@ def run_trial(spec_path: str, tree: str, trial: int, out: str, keep_logs: bool =
         row = {**base, "status": "error", "exit_code": 3, "outcome": None, "true_success": False,
                "false_success": False, "defect": True, "failure_reason": traceback.format_exc().splitlines()[-1]}
     row["wall_time_s"] = round(time.perf_counter() - t0, 3)
+    # This process's CPU, not the wall (which a busy machine stretches), and its peak resident
+    # memory so far: what sizing a cluster needs per worker.
+    row["cpu_time_s"] = round(time.process_time() - cpu0, 3)
+    row["peak_rss_mb"] = round(_peak_rss_mb(), 1)
     log = run_dir / "run" / "log.csv"
     if log.exists() and not keep_logs and row.get("true_success"):
         log.unlink()  # a true success need not be replayed; failures and false successes keep theirs

@@ -9,11 +9,11 @@ import os
 import time
 
 NAME = "bench"
-BENCHMARKS = ("episode", "threads", "cell", "misaligned", "sensing")
+BENCHMARKS = ("episode", "threads", "cell", "misaligned", "sensing", "campaign")
 HELP = ("benchmarks: bulb-insertion episode real-time factor and tick breakdown (episode), thread contact cost "
         "and detector speed (threads), the arm's Λ, tick, socket-error grid, grasp (cell), the bulb tree on a misplaced "
         "socket against ground truth (misaligned), the cue's detectability under the socket, at the wrist and from the "
-        "joint torques (sensing)")
+        "joint torques (sensing), trials per hour on 1 worker and on every core, with a cluster estimate (campaign)")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -23,7 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--grid", action="store_true", help="cell: also run the socket-error grid (9 insertions)")
     parser.add_argument("--json", action="store_true", help="print JSON only")
     parser.add_argument("--root", default=None, metavar="DIR",
-                        help="episode, threads, misaligned: the checkout whose trees/ to use (default: the installed "
+                        help="episode, threads, misaligned, campaign: the checkout whose trees/ to use (default: the installed "
                              "trees, bt_insert.paths.trees_dir())")
 
 
@@ -36,7 +36,7 @@ def main(args: argparse.Namespace) -> int:
             raise UnknownChoiceError("benchmark", which, BENCHMARKS)
     # Each benchmark module has run(**options) -> dict and report(dict) -> str.
     options = {"episode": {"root": args.root}, "threads": {"root": args.root}, "cell": {"grid": args.grid},
-               "misaligned": {"root": args.root}, "sensing": {}}
+               "misaligned": {"root": args.root}, "sensing": {}, "campaign": {"root": args.root}}
     out: dict = provenance()  # versions, git, platform: what the numbers were measured on
     # How busy the machine was: benchmarks on a shared machine are only comparable in one run.
     out["load_avg_1m_start"] = round(os.getloadavg()[0], 2)

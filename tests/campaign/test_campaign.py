@@ -60,8 +60,13 @@ def test_a_campaign_writes_rows_a_summary_and_a_report(one_worker):
     assert s["true_success_wilson95"] == [round(x, 4) for x in wilson_interval(k, 3)]
     assert s["false_success"] == sum(r["false_success"] for r in rows) and s["defects"] == 0
     assert summary["versions"]["mujoco"] and summary["engine"] == "local"
+    # the cost of a trial, for sizing a cluster: CPU (at most the wall, on one core) and memory
+    assert all(0 < r["cpu_time_s"] <= r["wall_time_s"] * 1.05 + 0.05 for r in rows)
+    assert summary["cpu_time_s"] == pytest.approx(sum(r["cpu_time_s"] for r in rows), abs=0.1)
+    assert summary["peak_rss_mb"] == max(r["peak_rss_mb"] for r in rows) > 50  # MuJoCo, Pinocchio, numpy loaded
     report = (out / "report.md").read_text()
     assert "| insert | 3 |" in report and "Status against the ground truth" in report
+    assert f"{summary['cpu_time_s'] / 3:.1f} s CPU per trial run, peak memory" in report
     for trial in range(3):  # each trial's own run, with its summary and events
         run = out / "trials" / "insert" / f"{trial:05d}" / "run"
         assert (run / "summary.json").is_file() and (run / "events.jsonl").is_file()
@@ -188,3 +193,20 @@ def test_the_report_plots_a_tree_that_never_threads(tmp_path):
     assert "| never | 55 | 0 (0.0%)" in report
     assert "1 s wall for 0 trial runs, 110 more resumed from an earlier run" in report  # not "1 s" for all
     assert (tmp_path / "figures" / "success_vs_offset.png").stat().st_size > 0
+
+
+def test_the_throughput_benchmark_reports_rates_and_labels_the_cluster_cost_an_estimate(monkeypatch):
+    from bt_insert.benchmarks import campaign as bench
+
+    def fake(spec, out, *, workers, **_):  # stands in for a minutes-long real campaign
+        return {"wall_time_s": 40.0 / workers, "cpu_time_s": 36.0, "peak_rss_mb": 700.0}
+
+    monkeypatch.setattr("bt_insert.campaign.run_campaign", fake)
+    out = bench.run(trials=4, workers=2)
+    one, two = out["settings"]
+    assert (one["trials_per_hour"], two["trials_per_hour"], two["trials_per_hour_per_core"]) == (360.0, 720.0, 360.0)
+    assert out["speedup"] == 2.0 and one["cpu_s_per_trial"] == 9.0
+    est = out["cluster_estimate"]
+    assert "estimate" in est["label"] and est["cpu_core_hours"] == 25.0  # 10 000 × 9 s
+    assert est["clusters"][0] == {"nodes": 1, "cores": 16, "wall_h": round(25.0 / 16, 2), "memory_per_node_gb": 10.9}
+    assert "speed-up 2.0× on 2 workers" in bench.report(out)

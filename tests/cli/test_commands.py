@@ -119,9 +119,9 @@ def test_bench_selects_all_benchmarks_by_default_and_refuses_unknown_ones(monkey
         monkeypatch.setattr(module, "run", lambda _name=name, **options: calls.append((_name, options)) or {})
         monkeypatch.setattr(module, "report", lambda out, _name=name: f"{_name} report")
     code, out, _ = run_cli("bench")
-    assert code == 0 and [c[0] for c in calls] == ["episode", "threads", "cell", "misaligned", "sensing"]
+    assert code == 0 and [c[0] for c in calls] == ["episode", "threads", "cell", "misaligned", "sensing", "campaign"]
     assert calls[0][1] == {"root": None} and calls[2][1] == {"grid": False} and calls[3][1] == {"root": None}
-    assert "episode report\n\nthreads report\n\ncell report\n\nmisaligned report\n\nsensing report" in out
+    assert "episode report\n\nthreads report\n\ncell report\n\nmisaligned report\n\nsensing report\n\ncampaign report" in out
     assert '"versions"' not in out and "versions: {" in out  # the provenance line heads the text report
     calls.clear()
     code, _, _ = run_cli("bench", "cell", "--grid")

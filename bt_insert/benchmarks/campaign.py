@@ -1,0 +1,81 @@
+"""Benchmark: campaign throughput on this machine, with 1 worker and with every core.
+
+Runs the same small campaign (the cue tree on the band draws of ``campaigns/band_1mm_1deg.yaml``,
+``trials`` trials) on a local pool of one worker and of ``workers`` workers, and reports for each
+the wall time, trials per hour, trials per hour per core, the CPU per trial and the workers' peak
+memory; then the speed-up (the goal is linear) and, from the measured CPU and memory per trial,
+an *estimate* of what a 10 000-trial campaign costs on a Ray cluster of K nodes — labelled as
+an estimate: this machine has one node.
+
+``bt-insert bench campaign [--json]``.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import tempfile
+from pathlib import Path
+
+from ..paths import tree_path
+
+SPEC = """name: bench_throughput
+trials: {trials}
+seed: 1
+trees:
+  cue: {tree}
+vary:
+  world.socket.offset_mm: {{disc: [0, 1]}}
+  world.socket.tilt_deg: {{uniform: [0, 1]}}
+  world.socket.tilt_dir_deg: {{uniform: [0, 360]}}
+  world.bulb.yaw_deg: {{uniform: [0, 360]}}
+"""
+
+#: The cluster the estimate is for: nodes of this many cores, one trial per core.
+CLUSTER_CORES_PER_NODE = 16
+CLUSTER_NODES = (1, 4, 16)
+CLUSTER_TRIALS = 10_000
+
+
+def run(root: str | Path | None = None, trials: int = 4, workers: int | None = None) -> dict:
+    from ..campaign import run_campaign
+
+    workers = workers or os.cpu_count() or 1
+    settings = []
+    with tempfile.TemporaryDirectory() as tmp:
+        spec = Path(tmp) / "throughput.yaml"
+        spec.write_text(SPEC.format(trials=trials, tree=tree_path(root, "bulb_insertion.yaml")))
+        for n in sorted({1, workers}):
+            summary = run_campaign(spec, Path(tmp) / f"w{n}", workers=n, quiet=True, stream=io.StringIO())
+            wall = summary["wall_time_s"]
+            settings.append({"workers": n, "trials": trials, "wall_s": wall,
+                             "trials_per_hour": round(3600 * trials / wall, 1),
+                             "trials_per_hour_per_core": round(3600 * trials / wall / n, 1),
+                             "cpu_s_per_trial": round(summary["cpu_time_s"] / trials, 2),
+                             "peak_rss_mb": summary["peak_rss_mb"]})
+    one, many = settings[0], settings[-1]
+    cpu = max(s["cpu_s_per_trial"] for s in settings)
+    estimate = [{"nodes": k, "cores": k * CLUSTER_CORES_PER_NODE,
+                 "wall_h": round(CLUSTER_TRIALS * cpu / (k * CLUSTER_CORES_PER_NODE) / 3600, 2),
+                 "memory_per_node_gb": round(CLUSTER_CORES_PER_NODE * many["peak_rss_mb"] / 1024, 1)}
+                for k in CLUSTER_NODES]
+    return {"settings": settings,
+            "speedup": round(one["wall_s"] / many["wall_s"], 2) if many is not one else 1.0,
+            "cluster_estimate": {"label": "estimate from the CPU and memory per trial measured here, linear scaling",
+                                 "trials": CLUSTER_TRIALS, "cpu_core_hours": round(CLUSTER_TRIALS * cpu / 3600, 1),
+                                 "cores_per_node": CLUSTER_CORES_PER_NODE, "clusters": estimate}}
+
+
+def report(out: dict) -> str:
+    lines = ["Campaign throughput (the cue tree on the band draws; local pool):",
+             f"  {'workers':>7} {'trials':>6} {'wall s':>7} {'trials/h':>9} {'per core':>9} {'CPU s/trial':>11} "
+             f"{'peak MB':>8}"]
+    for s in out["settings"]:
+        lines.append(f"  {s['workers']:7d} {s['trials']:6d} {s['wall_s']:7.1f} {s['trials_per_hour']:9.1f} "
+                     f"{s['trials_per_hour_per_core']:9.1f} {s['cpu_s_per_trial']:11.2f} {s['peak_rss_mb']:8.0f}")
+    est = out["cluster_estimate"]
+    lines.append(f"  speed-up {out['speedup']}× on {out['settings'][-1]['workers']} workers")
+    lines.append(f"  {est['label']}: {est['trials']} trials = {est['cpu_core_hours']} core-hours; "
+                 + ", ".join(f"{c['nodes']} × {est['cores_per_node']} cores ≈ {c['wall_h']} h "
+                             f"({c['memory_per_node_gb']} GB per node)" for c in est["clusters"]))
+    return "\n".join(lines)
