@@ -23,8 +23,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--grid", action="store_true", help="cell: also run the socket-error grid (9 insertions)")
     parser.add_argument("--json", action="store_true", help="print JSON only")
     parser.add_argument("--root", default=None, metavar="DIR",
-                        help="episode, threads, misaligned, campaign: the checkout whose trees/ to use (default: the installed "
-                             "trees, bt_insert.paths.trees_dir())")
+                        help="episode, threads, misaligned, campaign: the checkout whose trees/ to use (default: "
+                             "the installed trees, bt_insert.paths.trees_dir())")
 
 
 def main(args: argparse.Namespace) -> int:

@@ -75,7 +75,8 @@ class CenterOnSocketLeaf(SkillLeaf, tag="CenterOnSocket"):
         "timeout_s": timeout_param(),
     }
     OUTPUTS = {
-        "offset_x_mm": OutputInfo("offset_x_mm", "the socket's axis found, from the model's (socket.approach), world x"),
+        "offset_x_mm": OutputInfo("offset_x_mm", "the socket's axis found, from the model's (socket.approach), "
+                                  "world x"),
         "offset_y_mm": OutputInfo("offset_y_mm", "... world y"),
         "offset_mm": OutputInfo("offset_mm", "... its distance"),
         "moved_mm": OutputInfo("moved_mm", "how far the tool moved from where it started to the axis found"),
