@@ -55,9 +55,10 @@ def run(root: str | Path | None = None, trials: int = 4, workers: int | None = N
                              "peak_rss_mb": summary["peak_rss_mb"]})
     one, many = settings[0], settings[-1]
     cpu = max(s["cpu_s_per_trial"] for s in settings)
+    memory = max(s["peak_rss_mb"] for s in settings)  # the in-process worker carries the driver too
     estimate = [{"nodes": k, "cores": k * CLUSTER_CORES_PER_NODE,
                  "wall_h": round(CLUSTER_TRIALS * cpu / (k * CLUSTER_CORES_PER_NODE) / 3600, 2),
-                 "memory_per_node_gb": round(CLUSTER_CORES_PER_NODE * many["peak_rss_mb"] / 1024, 1)}
+                 "memory_per_node_gb": round(CLUSTER_CORES_PER_NODE * memory / 1024, 1)}
                 for k in CLUSTER_NODES]
     return {"settings": settings,
             "speedup": round(one["wall_s"] / many["wall_s"], 2) if many is not one else 1.0,
