@@ -148,7 +148,7 @@ def _timing(summary: dict[str, Any]) -> str:
     resumed = summary.get("trials_resumed") or 0
     if resumed:
         text += f" for {summary.get('trials_run', 0)} trial runs, {resumed} more resumed from an earlier run"
-    runs = (summary.get("trials_run") or 0) + resumed
+    runs = summary.get("cpu_timed_runs", (summary.get("trials_run") or 0) + resumed)
     if summary.get("peak_rss_mb") and runs:  # older summaries summed wall time as "cpu_time_s"
         text += (f"; {summary['cpu_time_s'] / runs:.1f} s CPU per trial run, peak memory "
                  f"{summary['peak_rss_mb']:.0f} MB per worker")

@@ -103,6 +103,7 @@ def run_campaign(spec_path: str | Path, out: str | Path, *, workers: int | None 
             "wall_time_s": round(wall, 1), "trials_run": len(tasks), "trials_resumed": len(done),
             "trial_wall_time_s": round(sum(r.get("wall_time_s") or 0.0 for r in rows), 1),
             "cpu_time_s": round(sum(r.get("cpu_time_s") or 0.0 for r in rows), 1),
+            "cpu_timed_runs": sum(1 for r in rows if r.get("cpu_time_s") is not None),  # older rows lack it
             "peak_rss_mb": max((r.get("peak_rss_mb") or 0.0 for r in rows), default=0.0), **provenance()}
     summary = write_summary(out / "summary.json", summarize(rows, list(spec.trees)), meta)
     write_report(out, rows, summary)
