@@ -1,7 +1,7 @@
 """Benchmark: campaign throughput on this machine, with 1 worker and with every core.
 
-Runs the same small campaign (the cue tree on the band draws of ``campaigns/band_1mm_1deg.yaml``,
-``trials`` trials) on a local pool of one worker and of ``workers`` workers, and reports for each
+Runs the same small campaign (the cue tree, ``trials`` trials, on draws over the same band as
+``campaigns/band_1mm_1deg.yaml``: socket up to 1 mm / 1° off) on a local pool of one worker and of ``workers`` workers, and reports for each
 the wall time, trials per hour, trials per hour per core, the CPU per trial and the workers' peak
 memory; then the speed-up (the goal is linear) and, from the measured CPU and memory per trial,
 an *estimate* of what a 10 000-trial campaign costs on a Ray cluster of K nodes — labelled as

@@ -40,7 +40,8 @@ def run(root: str | Path | None = None) -> dict:
                 sets = [f"world.socket.offset_mm=[{offset[0]},{offset[1]}]", f"world.socket.tilt_deg={tilt}"]
                 spec = load_tree(tree, sets=sets)
                 run_dir = Path(out) / f"{name[:-5]}-{label.replace('/', '_')}"
-                result = TreeRunner(spec, RunOptions(out=str(run_dir), quiet=True), Console(io.StringIO(), quiet=True)).run()
+                result = TreeRunner(spec, RunOptions(out=str(run_dir), quiet=True),
+                                    Console(io.StringIO(), quiet=True)).run()
                 truth = result.summary.get("ground_truth") or {}
                 rows.append({"tree": f"trees/{name}", "case": label, "set": sets, "status": result.status,
                              "outcome": result.summary.get("outcome"), "part_lateral_mm": truth.get("part_lateral_mm"),

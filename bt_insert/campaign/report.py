@@ -100,13 +100,14 @@ def estimate_errors(rows) -> dict[str, Any]:
     out: dict[str, Any] = {}
     pairs = [((r["world.socket.offset_mm[0]"], r["world.socket.offset_mm[1]"]),
               (r["centre_offset_x_mm"], r["centre_offset_y_mm"]))
-             for r in rows if r.get("centre_offset_x_mm") is not None and r.get("world.socket.offset_mm[0]") is not None]
+             for r in rows
+             if r.get("centre_offset_x_mm") is not None and r.get("world.socket.offset_mm[0]") is not None]
     if pairs:
         true, est = (np.array([p[i] for p in pairs], dtype=float) for i in (0, 1))
         out["offset"] = {"true": true, "est": est, "n": len(pairs),
                          "rms_mm": float(np.sqrt(np.mean(np.sum((est - true) ** 2, axis=1))))}
     tilts = [(r[TILT], r["tilt_deg"]) for r in rows if r.get("centre_offset_x_mm") is not None
-             and r.get(TILT) is not None and r.get("tilt_deg") is not None and r.get("engaged_turns", 0) >= 0.99]
+             and r.get(TILT) is not None and r.get("tilt_deg") is not None and (r.get("engaged_turns") or 0) >= 0.99]
     if tilts:
         t = np.array(tilts, dtype=float)
         out["tilt"] = {"true": t[:, 0], "est": t[:, 1], "n": len(t),

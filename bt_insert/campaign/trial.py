@@ -12,6 +12,8 @@ from __future__ import annotations
 import io
 import json
 import math
+import resource
+import sys
 import time
 import traceback
 from pathlib import Path
@@ -28,9 +30,6 @@ TIMING = ("wall_time_s", "cpu_time_s", "peak_rss_mb")
 
 
 def _peak_rss_mb() -> float:
-    import resource
-    import sys
-
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return peak / 2**20 if sys.platform == "darwin" else peak / 1024  # bytes on macOS, KiB on Linux
 

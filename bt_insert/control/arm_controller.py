@@ -112,9 +112,9 @@ class ArmController:
         self._zero = np.zeros(n)
         self._step_limit = self.arm.velocity_limits_rad_s * self.dt_s
         # A move_to's turn about the tool axis is the wrist's job; asked faster than the wrist
-        # can turn (the spin joint's speed limit, e.g. 1.22 rad/s), the QP makes up the rest with the shoulder and
-        # elbow, whose servos lag without a feed-forward: the tool wandered 3.5 mm sideways in
-        # a 60° turn at 90°/s. 90 % of the limit leaves the servo headroom.
+        # can turn (the spin joint's speed limit, e.g. 1.22 rad/s), the QP makes up the rest
+        # with the shoulder and elbow, whose servos lag without a feed-forward: the tool wandered
+        # 3.5 mm sideways in a 60° turn at 90°/s. 90 % of the limit leaves the servo headroom.
         self._max_turn_rad_s = 0.9 * float(d.velocity_limits_rad_s[list(d.joints).index(d.spin_joint)])
         self._i_limits = np.array([0.008] * 3 + [0.05] * 3)  # ~ the servos' deflection under 40 N
         self.reset(q_ready)

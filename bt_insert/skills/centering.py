@@ -55,7 +55,8 @@ class CenterOnSocket(Skill):
     """Lower the part to just above the thread, probe the chamfer, move onto the fitted centre.
 
     Result: ``offset_x_mm``, ``offset_y_mm`` — the measured socket axis against the cell model's
-    (the named target ``nominal_target``) — and ``moved_mm``, how far the tool moved to reach it.
+    (the named target ``nominal_target``; where the robot has none, the pose the probing started
+    from) — and ``moved_mm``, how far the tool moved to reach it.
 
     Limits: each probe stops at ``max_probe_mm`` of travel without a contact (FAILURE: "no
     chamfer"), the fitted centre must lie within ``max_offset_mm`` of where the tool started and

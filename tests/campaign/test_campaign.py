@@ -133,10 +133,12 @@ def test_the_report_scores_the_robots_misalignment_estimates_against_the_truth()
     rows = [row((1.0, 0.0), (1.3, 0.4), 0.5, 0.8), row((0.0, -1.0), (0.0, -1.0), 1.0, 1.0),
             # the screw-in stopped early: its tool tilt is no estimate of the socket's
             row((0.5, 0.5), (0.5, 0.5), 0.2, 4.0, turns=0.3),
+            # centred, then failed before screwing in: read back from parquet, its turns are None
+            row((0.0, 0.0), (0.0, 0.0), 0.5, 0.5, turns=None),
             {"world.socket.offset_mm[0]": 0.2, "world.socket.offset_mm[1]": 0.0, "tilt_deg": 0.1}]  # no centring
     errors = estimate_errors(rows)
-    assert errors["offset"]["n"] == 3
-    assert errors["offset"]["rms_mm"] == pytest.approx((0.5**2 / 3) ** 0.5)  # |(0.3, 0.4)| = 0.5 in one of three
+    assert errors["offset"]["n"] == 4
+    assert errors["offset"]["rms_mm"] == pytest.approx((0.5**2 / 4) ** 0.5)  # |(0.3, 0.4)| = 0.5 in one of four
     assert errors["tilt"]["n"] == 2
     assert errors["tilt"]["rms_deg"] == pytest.approx((0.3**2 / 2) ** 0.5)
     assert estimate_errors([{"tilt_deg": 0.3}]) == {}  # a tree without CenterOnSocket estimates nothing here
