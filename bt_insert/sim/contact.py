@@ -90,7 +90,14 @@ GLOBAL_OPTIONS = {
 # noslip 20 instead of 10 (0.97°) and a tighter noslip tolerance (1.26°) did not help; a
 # frictional impedance ratio above 1 makes the friction rows stiffer than the normal ones, so
 # the pads stop creeping through each landing impulse.
+# The noslip pass is global: once the bulb is in the socket it also sweeps the ≈ 100 thread
+# contacts, and it was most of the engaged phase's cost (≈ 60 µs per iteration on 2 cores). Its
+# iterations, impratio 5, 4.1.0, same twist measure over 4 back-spin turns:
+#   10: 0.02° / 0.29°   7: 0.03° / 0.29°   6: 0.10° / 0.28°   5: 0.07° / 0.26°   4: 0.16° / 0.38°
+#    3: 2.15° / 2.34° (slips)   2: 0.35° / 0.55°   1: 0.59° / 0.75°   (not monotonic below 4)
+# At 5 the clicks are those of 10 (4 of 4, filtered 30.5–32.8 N against 30.2–32.6 N, drops
+# 2.5–3.2 mm) and the bulb insertion ends the same; tests/cell/test_noslip_budget_*.py compare.
 GRASP_OPTIONS = {
-    "noslip_iterations": 10,  # only while the fingers are closed (the backend switches it)
+    "noslip_iterations": 5,  # only while the fingers are closed (the backend switches it)
     "impratio": 5.0,
 }
