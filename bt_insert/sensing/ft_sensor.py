@@ -108,6 +108,7 @@ class FTSensor:
         self._drift_origin_s: float | None = None
         # Faults a campaign injects (SensorSpec documents them).
         self.fault_bias = np.concatenate([np.asarray(bias_n, dtype=float), np.zeros(3)])
+        self._biased = bool(self.fault_bias.any())
         self.bias_at_s = float(bias_at_s)
         self.dropouts_s = tuple((float(a), float(a) + float(d)) for a, d in dropouts_s)
         self._nan_p = float(nan_rate_hz) / self.rate_hz
@@ -147,10 +148,13 @@ class FTSensor:
         """Return the sensor output (6,) for the backend's raw wrench at time ``t_s``."""
         if self.dropout_at_s is not None and t_s >= self.dropout_at_s:
             raise SensorFault("fz", math.nan, t_s)
-        if any(a <= t_s < b for a, b in self.dropouts_s) or (self._nan_p and self._fault_rng.random() < self._nan_p):
+        # The fault checks are skipped outright when none is configured: this runs at 1 kHz.
+        if self.dropouts_s and any(a <= t_s < b for a, b in self.dropouts_s):
+            raise SensorFault("fz", math.nan, t_s)
+        if self._nan_p and self._fault_rng.random() < self._nan_p:
             raise SensorFault("fz", math.nan, t_s)
         raw = self._checked(raw6, t_s)
-        if self.fault_bias.any() and t_s >= self.bias_at_s:
+        if self._biased and t_s >= self.bias_at_s:
             raw += self.fault_bias
         if self.range_n > 0:
             np.clip(raw[:3], -self.range_n, self.range_n, out=raw[:3])
