@@ -136,7 +136,9 @@ def build_cell_spec(world: WorldSpec, description: RobotDescription, *,
         w.add_geom(name="pedestal", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.04, 0.04, ped_h / 2],
                    pos=[true.pos_m[0], true.pos_m[1], TABLE_TOP_Z_M + ped_h / 2], rgba=[0.3, 0.32, 0.36, 1],
                    contype=BIT_DEFAULT, conaffinity=BIT_DEFAULT)
-    add_socket(w, pair, pos_m=true.pos_m, rot=true.rot)
+    # The F/T sensor under the socket is where the cell model says (the robot's tool_wrench
+    # expresses its reading from that pose); only the socket on it is misplaced or turned.
+    add_socket(w, pair, pos_m=true.pos_m, rot=true.rot, sensor_pos_m=nominal.pos_m, sensor_rot=nominal.rot)
     spec.add_sensor(name="ft_site_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE,
                     objname="ft_site")
     spec.add_sensor(name="ft_site_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=mujoco.mjtObj.mjOBJ_SITE,
