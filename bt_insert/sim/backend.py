@@ -195,11 +195,9 @@ class MujocoBackend:
 
     def _check_state(self) -> str | None:
         d = self.data
-        pos, vel, acc = self._bad
-        if pos.number or vel.number or acc.number:
-            for name, warning in zip(("position", "velocity", "acceleration"), self._bad):
-                if warning.number > 0:
-                    return f"non-finite state: physics diverged at t = {d.time:.3f} s (MuJoCo bad {name} warning)"
+        for name, warning in zip(("position", "velocity", "acceleration"), self._bad):
+            if warning.number > 0:
+                return f"non-finite state: physics diverged at t = {d.time:.3f} s (MuJoCo bad {name} warning)"
         # A NaN or inf anywhere makes the sum non-finite: one cheap check per tick (a float sum of
         # the lists costs half of two numpy reductions on vectors this short).
         if not math.isfinite(sum(d.qpos.tolist()) + sum(d.qvel.tolist())):

@@ -138,7 +138,7 @@ def build_cell_spec(world: WorldSpec, description: RobotDescription, *,
                    contype=BIT_DEFAULT, conaffinity=BIT_DEFAULT)
     # The F/T sensor under the socket is where the cell model says (the robot's tool_wrench
     # expresses its reading from that pose); only the socket on it is misplaced or turned.
-    add_socket(w, pair, pos_m=true.pos_m, rot=true.rot, sensor_pos_m=nominal.pos_m, sensor_rot=nominal.rot)
+    add_socket(w, pair, pos_m=true.pos_m, rot=true.rot, sensor=nominal)
     spec.add_sensor(name="ft_site_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE,
                     objname="ft_site")
     spec.add_sensor(name="ft_site_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=mujoco.mjtObj.mjOBJ_SITE,

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from ..robot.pose import matrix_to_quat
+from ..robot.pose import Pose, matrix_to_quat
 from .contact import (
     BIT_DEFAULT,
     BIT_PAD,
@@ -62,25 +62,24 @@ def socket_mouth_height_m(pair: ThreadPair) -> float:
 
 
 def add_socket(parent, pair: ThreadPair, *, name: str = "socket", pos_m=(0, 0, 0), rot=np.eye(3),
-               friction: float | None = None, mass_kg: float = 0.2, sensor_pos_m=None, sensor_rot=None):
+               friction: float | None = None, mass_kg: float = 0.2, sensor: Pose | None = None):
     """A lamp-holder socket with its internal thread and a lead-in chamfer, F/T site at its base.
 
-    The F/T site sits at *sensor_pos_m*/*sensor_rot* (world; default: the socket's own base
-    frame). A cell's sensor is bolted to the table at a calibrated pose and the socket's fixture
+    The F/T site sits at the *sensor* pose (world; default: the socket's own base frame). A cell's sensor is bolted to the table at a calibrated pose and the socket's fixture
     sits on it, misplaced or turned: the site belongs to the socket's body (MuJoCo's force and
     torque sensors read what a body receives from its parent) but keeps the sensor's pose, so
     turning the socket about its axis turns its thread start, not the sensor's axes.
     """
     body = parent.add_body(name=name, pos=list(pos_m), quat=list(matrix_to_quat(rot)))
-    origin, base_rot = np.asarray(pos_m, dtype=float), np.asarray(rot, dtype=float)
-    site_pos = np.zeros(3) if sensor_pos_m is None else base_rot.T @ (np.asarray(sensor_pos_m, dtype=float) - origin)
-    site_rot = np.eye(3) if sensor_rot is None else base_rot.T @ np.asarray(sensor_rot, dtype=float)
+    base_rot = np.asarray(rot, dtype=float)
+    site = Pose() if sensor is None else \
+        Pose(base_rot.T @ (sensor.pos_m - np.asarray(pos_m, dtype=float)), base_rot.T @ sensor.rot)  # in the body
     r_wall = (pair.fixed.ridge_radius_mm + pair.fixed.crest_radius_mm + 1.0) * 1e-3
     height = socket_mouth_height_m(pair) + 0.004
     body.add_geom(name=f"{name}_shell", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r_wall + 0.004, height / 2, 0],
                   pos=[0, 0, height / 2], rgba=[0.9, 0.9, 0.88, 0.35], contype=0, conaffinity=0, mass=mass_kg,
                   group=1)
-    body.add_site(name="ft_site", pos=list(site_pos), quat=list(matrix_to_quat(site_rot)), size=[0.006, 0, 0])
+    body.add_site(name="ft_site", pos=list(site.pos_m), quat=list(site.quat_wxyz), size=[0.006, 0, 0])
     body.add_site(name="fixed_thread_frame", pos=[0, 0, SOCKET_RIDGE_Z0_M])
     add_ridges(body, pair, "fixed", pos_m=(0, 0, SOCKET_RIDGE_Z0_M), friction=friction, rgba=(0.75, 0.72, 0.6, 1))
     if not pair.smooth:
