@@ -2,10 +2,12 @@
 # The centred cue tree with recovery: when the screw-in does not look like a thread, back out
 # and try again, at most three attempts in all, then let go and retract either way.
 #
-# One attempt is trees/bulb_insertion_centred.yaml's screw-in: centre on the socket by touch,
-# touch down, back-spin to the cue, screw in free in tilt under EngageTurns' own check (advance
-# per turn against the lead, drift off the measured axis, the tool tipping over, the drive
-# torque). When any of it fails, the attempt's handler unscrews what was engaged (three back-spin
+# One attempt is trees/bulb_insertion_centred.yaml's screw-in, with the socket's tilt found by
+# touch too: probe the funnel at two heights 2.4 mm apart, tilt the tool onto the axis the two
+# centres give and stand on it (a bulb held upright in a socket tilted 2° threads in 1.3° off its
+# axis: within the thread's play, but not coaxial), touch down along it, back-spin to the cue,
+# screw in free in tilt under EngageTurns' own check (advance per turn against the lead, drift
+# off the measured axis, the tool tipping over, the drive torque). When any of it fails, the attempt's handler unscrews what was engaged (three back-spin
 # turns under a light press, no cue wanted) and lifts the bulb clear to the approach pose; the
 # retry then starts the next attempt from there, re-centring first. Built from the existing
 # composites only: retry around a cleanup, inside the outer cleanup that always releases.
@@ -52,7 +54,7 @@ tree:
                     sequence:
                       name: Screw in
                       children:
-                        - CenterOnSocket: {probes: 6, rounds: 2}
+                        - CenterOnSocket: {probes: 6, rounds: 2, tilt_probe_mm: 2.4, timeout_s: 90}
                         - DescendUntilForce: {force_n: $press_n, speed_mm_s: 5, max_travel_mm: 40}
                         - BackspinUntilCue:
                             press_n: $press_n

@@ -9,6 +9,7 @@ outcome — where a false success would show.
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from pathlib import Path
 from typing import Any
@@ -20,6 +21,7 @@ from .results import wilson_interval
 
 OFFSET = "world.socket.offset_mm|r"
 TILT = "world.socket.tilt_deg"
+TILT_DIR = "world.socket.tilt_dir_deg"
 
 
 def _binned(rows, key, trees, edges):
@@ -106,6 +108,12 @@ def estimate_errors(rows) -> dict[str, Any]:
         true, est = (np.array([p[i] for p in pairs], dtype=float) for i in (0, 1))
         out["offset"] = {"true": true, "est": est, "n": len(pairs),
                          "rms_mm": float(np.sqrt(np.mean(np.sum((est - true) ** 2, axis=1))))}
+    leans = [(lean_deg(r[TILT], r[TILT_DIR]), (r["centre_tilt_x_deg"], r["centre_tilt_y_deg"])) for r in rows
+             if r.get("centre_tilt_x_deg") is not None and r.get(TILT) is not None and r.get(TILT_DIR) is not None]
+    if leans:
+        true, est = (np.array([p[i] for p in leans], dtype=float) for i in (0, 1))
+        out["lean"] = {"true": true, "est": est, "n": len(leans),
+                       "rms_deg": float(np.sqrt(np.mean(np.sum((est - true) ** 2, axis=1))))}
     tilts = [(r[TILT], r["tilt_deg"]) for r in rows if r.get("centre_offset_x_mm") is not None
              and r.get(TILT) is not None and r.get("tilt_deg") is not None and (r.get("engaged_turns") or 0) >= 0.99]
     if tilts:
@@ -113,6 +121,13 @@ def estimate_errors(rows) -> dict[str, Any]:
         out["tilt"] = {"true": t[:, 0], "est": t[:, 1], "n": len(t),
                        "rms_deg": float(np.sqrt(np.mean((t[:, 1] - t[:, 0]) ** 2)))}
     return out
+
+
+def lean_deg(tilt_deg: float, tilt_dir_deg: float) -> tuple[float, float]:
+    """Where a socket tilted by *tilt_deg* about the horizontal axis at *tilt_dir_deg* points its
+    axis (x, y components in degrees): a right-hand turn about that axis leans it 90° before it."""
+    towards = math.radians(tilt_dir_deg - 90.0)
+    return tilt_deg * math.cos(towards), tilt_deg * math.sin(towards)
 
 
 def _plot_estimates(errors, png):
@@ -130,7 +145,18 @@ def _plot_estimates(errors, png):
             ax.set_ylabel(f"estimate (chamfer probes) {axis} [mm]")
             ax.set_title(f"RMS (x, y together) {e['rms_mm']:.2f} mm", fontsize=9)
             ax.grid(alpha=0.3)
-    if "tilt" in errors:
+    if "lean" in errors:
+        e = errors["lean"]
+        for i, axis in ((0, "x"), (1, "y")):
+            axes[2].scatter(e["true"][:, i], e["est"][:, i], s=10, label=f"towards {axis}")
+        lim = [float(min(e["true"].min(), e["est"].min())), float(max(e["true"].max(), e["est"].max()))]
+        axes[2].plot(lim, lim, "k--", lw=1)
+        axes[2].set_xlabel("true socket lean [°]")
+        axes[2].set_ylabel("estimate (funnel at two heights) [°]")
+        axes[2].set_title(f"RMS (x, y together) {e['rms_deg']:.2f}°", fontsize=9)
+        axes[2].legend(fontsize=8)
+        axes[2].grid(alpha=0.3)
+    elif "tilt" in errors:
         e = errors["tilt"]
         axes[2].scatter(e["true"], e["est"], s=10)
         hi = max(float(e["true"].max()), float(e["est"].max()))
@@ -223,6 +249,10 @@ def write_report(out: Path, rows: list[dict[str, Any]], summary: dict[str, Any])
             lines.append(f"- Socket offset from the chamfer probes (`CenterOnSocket`): RMS error "
                          f"{errors['offset']['rms_mm']:.2f} mm over {errors['offset']['n']} trials (x and y together; "
                          "the estimate is the axis at the chamfer's height, so a tilted socket shifts it).")
+        if "lean" in errors:
+            lines.append(f"- Socket tilt from the funnel probed at two heights (`CenterOnSocket` with "
+                         f"`tilt_probe_mm`): RMS error {errors['lean']['rms_deg']:.2f}° over {errors['lean']['n']} "
+                         "trials (the lean's x and y components together).")
         if "tilt" in errors:
             lines.append(f"- Socket tilt as the tool's tilt after a tilt-compliant screw-in: RMS error "
                          f"{errors['tilt']['rms_deg']:.2f}° over {errors['tilt']['n']} trials that screwed in.")

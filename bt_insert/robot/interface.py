@@ -32,6 +32,7 @@ Conventions (SI units everywhere):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
@@ -52,6 +53,7 @@ class ThreadInfo:
     hand: str  # "right" | "left"
     starts: int
     pitch_m: float
+    major_diameter_m: float = math.nan  # the thread's nominal outer diameter (the part's drawing)
 
     @property
     def lead_m(self) -> float:

@@ -75,7 +75,8 @@ class MujocoBackend:
         self.model = model
         self.data = mujoco.MjData(model)
         self.pair = pair
-        self.thread = ThreadInfo(hand=pair.fixed.hand, starts=pair.fixed.starts, pitch_m=pair.pitch_m)
+        self.thread = ThreadInfo(hand=pair.fixed.hand, starts=pair.fixed.starts, pitch_m=pair.pitch_m,
+                                 major_diameter_m=pair.fixed.major_diameter_mm * 1e-3)
         self.fixed_ridge_top_m = pair.fixed.length_mm * 1e-3  # for ground_truth(): top of the fixed ridge
         self.sensor = sensor
         self.control_period_s = control_period_s

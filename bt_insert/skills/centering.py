@@ -21,6 +21,13 @@ the tool goes; the axis there (through ``c``, along
 the tool axis) is published as ``socket_axis`` for the screw-in to check itself against.
 Robot-side signals only: the tool pose from the joint encoders and the F/T reading.
 
+A tilted socket tilts its funnel too. With ``tilt_probe_mm``, the last regular round moves up or
+down the funnel to where its circle has ``probe_radius_mm`` and one more round probes
+``tilt_probe_mm`` deeper: the axis passes through both levels, so the two centres give its lean
+(:func:`axis_from_levels`, which undoes the cone's own section bias), and the tool is tilted onto
+it, standing on the axis at the upper level. Without it, a bulb held upright in a socket tilted
+2° threads in 1.3° off the socket's axis (inside the thread's play, so no check can see it).
+
 Example:
     >>> import numpy as np
     >>> ring = [np.array([0.1 + 0.004 * np.cos(a), -0.2 + 0.004 * np.sin(a), 0.3]) for a in np.linspace(0, 6, 8)]
@@ -56,11 +63,13 @@ class CenterOnSocket(Skill):
 
     Result: ``offset_x_mm``, ``offset_y_mm`` — the measured socket axis against the cell model's
     (the named target ``nominal_target``; where the robot has none, the pose the probing started
-    from) — and ``moved_mm``, how far the tool moved to reach it.
+    from) — and ``moved_mm``, how far the tool moved to reach it; with ``tilt_probe_mm``, also
+    ``tilt_x_deg``, ``tilt_y_deg`` (the axis's lean towards world x, y) and ``tilt_deg``.
 
     Limits: each probe stops at ``max_probe_mm`` of travel without a contact (FAILURE: "no
     chamfer"), the fitted centre must lie within ``max_offset_mm`` of where the tool started and
-    the contacts on a circle within ``max_residual_mm``, the force ceiling and the timeout.
+    the contacts on a circle within ``max_residual_mm``, the axis within ``max_tilt_deg`` of the
+    vertical (with ``tilt_probe_mm``), the force ceiling and the timeout.
     """
 
     requires = frozenset({"move_to", "move_velocity"})
@@ -68,8 +77,14 @@ class CenterOnSocket(Skill):
     def __init__(self, lower_mm: float = 12.0, probes: int = 6, rounds: int = 2, probe_speed_mm_s: float = 8.0,
                  contact_n: float = 1.5, max_probe_mm: float = 8.0, max_offset_mm: float = 3.0,
                  max_residual_mm: float = 0.6, move_speed_mm_s: float = 20.0, settle_s: float = 0.1,
-                 force_ceiling_n: float = 40.0, timeout_s: float = 60.0, nominal_target: str = "socket.approach"):
+                 force_ceiling_n: float = 40.0, timeout_s: float = 60.0, nominal_target: str = "socket.approach",
+                 tilt_probe_mm: float = 0.0, probe_radius_mm: float = 3.9, flare_deg: float = 30.0,
+                 max_tilt_deg: float = 3.0):
         super().__init__()
+        self.tilt_probe_m = tilt_probe_mm * 1e-3
+        self.probe_radius_m = probe_radius_mm * 1e-3
+        self.flare_rad = math.radians(flare_deg)
+        self.max_tilt_rad = math.radians(max_tilt_deg)
         self.nominal_target = nominal_target  # the named target on the model's socket axis
         self.lower_m = lower_mm * 1e-3
         self.probes = int(probes)
@@ -94,6 +109,7 @@ class CenterOnSocket(Skill):
         self._start_pose = self._centre
         self._contacts: list[np.ndarray] = []
         self._k, self._round = 0, 1
+        self._upper: tuple[np.ndarray, float, float] | None = None  # (centre, radius, height) above the tilt round
         self._go(ctx, self._centre, "lower")
 
     def _go(self, ctx: SkillContext, pose: Pose, phase: str) -> None:
@@ -124,6 +140,9 @@ class CenterOnSocket(Skill):
             return Status.RUNNING
         if phase == "centre":
             return Status.SUCCESS
+        if phase == "rise":
+            self._go(ctx, self._axis_pose, "centre")
+            return Status.RUNNING
         if phase == "back":
             nxt = self._probe_pose(self._k) if self._k < self.probes else self._centre
             self._go(ctx, nxt, "orient" if self._k < self.probes else "return")
@@ -131,8 +150,27 @@ class CenterOnSocket(Skill):
         if phase in ("lower", "return"):
             if self._k == self.probes and self._round < self.rounds:
                 # Again from the first round's centre: a probe set starting on the axis is unbiased.
-                centre, _, _ = fit_circle(self._contacts)
+                centre, radius, _ = fit_circle(self._contacts)
                 self._centre = Pose(np.array([centre[0], centre[1], self._centre.pos_m[2]]), self._centre.rot)
+                if self.tilt_probe_m > 0 and self._round + 1 == self.rounds:
+                    # The last round sits high in the funnel, where its circle has probe_radius_mm,
+                    # so the deeper one has room below it: how high a part sits in the funnel
+                    # varies (1.5 mm measured between draws) and the thread's top turn is close.
+                    down = (radius - self.probe_radius_m) / math.tan(self.flare_rad)
+                    down = min(max(down, -MAX_RELEVEL_M), MAX_RELEVEL_M)
+                    self._centre = self._centre.translated([0.0, 0.0, down], local=True)
+                self._contacts, self._k, self._round = [], 0, self._round + 1
+                self._go(ctx, self._centre, "return")
+                return Status.RUNNING
+            if self._k == self.probes and self.tilt_probe_m > 0 and self._upper is None:
+                # One round more, deeper down the same funnel: the two centres give the axis's tilt.
+                # It starts straight below where the upper round started, not from its centre: a
+                # round started off the axis is biased (≈ 0.3 × the start's offset, along it),
+                # alike at both heights if both start from one point, so the bias leaves the
+                # difference of the centres (a 0.05 mm bias over 2.4 mm would be a 1° error).
+                centre, radius, _ = fit_circle(self._contacts)
+                self._upper = (centre, radius, float(self._centre.pos_m[2]))
+                self._centre = self._centre.translated([0.0, 0.0, self.tilt_probe_m], local=True)
                 self._contacts, self._k, self._round = [], 0, self._round + 1
                 self._go(ctx, self._centre, "return")
                 return Status.RUNNING
@@ -175,8 +213,25 @@ class CenterOnSocket(Skill):
         return Status.RUNNING
 
     def _fit_and_centre(self, ctx: SkillContext) -> Status:
-        centre, radius, worst = fit_circle(self._contacts)
+        contacts = self._contacts
+        if self._upper is not None:
+            # The deeper round runs just above the thread's top turn, where the part's own thread
+            # end can catch on it as the tool turns between probes (measured: one probe of six
+            # stopped 1.2 mm short, pressing down): such a contact is dropped, one at most.
+            contacts = drop_outlier(contacts, OUTLIER_M)
+        centre, radius, worst = fit_circle(contacts)
         start = self._start_pose
+        tilt = np.zeros(2)
+        if self._upper is not None:
+            upper, upper_radius, z_upper = self._upper
+            part_r = 0.5 * ctx.robot.thread.major_diameter_m
+            centre, tilt = axis_from_levels(upper, upper_radius, z_upper - float(self._centre.pos_m[2]), centre,
+                                            self.flare_rad, part_r if math.isfinite(part_r) else 0.0)
+            size = math.atan(float(np.linalg.norm(tilt)))
+            if size > self.max_tilt_rad:
+                return self._fail(ctx, Failure(f"the socket's axis is tilted {math.degrees(size):.2f}° (max_tilt_deg = "
+                                               f"{math.degrees(self.max_tilt_rad):g})", "max_tilt_deg",
+                                               math.degrees(size), math.degrees(self.max_tilt_rad)))
         offset = np.array([centre[0] - start.pos_m[0], centre[1] - start.pos_m[1], 0.0])
         size = float(np.linalg.norm(offset))
         # The estimate is reported against the cell model's socket axis, not against where the
@@ -186,7 +241,7 @@ class CenterOnSocket(Skill):
         estimate = np.array([centre[0] - nominal.pos_m[0], centre[1] - nominal.pos_m[1]])
         self.result = {"offset_x_mm": estimate[0] * 1e3, "offset_y_mm": estimate[1] * 1e3,
                        "offset_mm": float(np.linalg.norm(estimate)) * 1e3, "moved_mm": size * 1e3,
-                       "radius_mm": radius * 1e3, "residual_mm": worst * 1e3, "probes": len(self._contacts)}
+                       "radius_mm": radius * 1e3, "residual_mm": worst * 1e3, "probes": len(contacts)}
         if worst > self.max_residual_m:
             return self._fail(ctx, Failure(f"the contacts lie off a circle by {worst * 1e3:.2f} mm "
                                            f"(max_residual_mm = {self.max_residual_m * 1e3:g}): not a round mouth",
@@ -195,12 +250,84 @@ class CenterOnSocket(Skill):
             return self._fail(ctx, Failure(f"the socket's axis is {size * 1e3:.2f} mm away "
                                            f"(max_offset_mm = {self.max_offset_m * 1e3:g})", "max_offset_mm",
                                            size * 1e3, self.max_offset_m * 1e3))
-        axis = Pose(start.pos_m + offset, start.rot.copy())
+        axis = Pose(start.pos_m + offset, tilt_rotation(tilt) @ start.rot)
         ctx.knowledge["socket_axis"] = axis
+        lean: dict[str, float] = {}
+        if self._upper is not None:
+            lean = {"tilt_x_deg": math.degrees(math.atan(tilt[0])), "tilt_y_deg": math.degrees(math.atan(tilt[1])),
+                    "tilt_deg": math.degrees(math.atan(float(np.linalg.norm(tilt))))}
+            self.result.update(lean)
         ctx.event("centred", offset_x_mm=round(estimate[0] * 1e3, 3), offset_y_mm=round(estimate[1] * 1e3, 3),
-                  moved_mm=round(size * 1e3, 3), radius_mm=round(radius * 1e3, 3), residual_mm=round(worst * 1e3, 3))
-        self._go(ctx, axis, "centre")
+                  moved_mm=round(size * 1e3, 3), radius_mm=round(radius * 1e3, 3), residual_mm=round(worst * 1e3, 3),
+                  **{k: round(v, 3) for k, v in lean.items()})
+        if self._upper is None:
+            self._go(ctx, axis, "centre")
+            return Status.RUNNING
+        # Up to the upper level before turning back and tilting: turned down there, next to the
+        # thread's top turn, the part's thread end catches on it and screws itself in (42 N measured).
+        self._axis_pose = axis
+        here = ctx.robot.state().tool
+        self._go(ctx, Pose(np.array([here.pos_m[0], here.pos_m[1], axis.pos_m[2]]), here.rot.copy()), "rise")
         return Status.RUNNING
 
 
-__all__ = ["CenterOnSocket", "fit_circle"]
+def axis_from_levels(upper: np.ndarray, upper_radius_m: float, rise_m: float, lower: np.ndarray, flare_rad: float,
+                     part_radius_m: float) -> tuple[np.ndarray, np.ndarray]:
+    r"""The axis's point at the upper level (xy) and its tilt :math:`(dx/dz, dy/dz)`, from two probe rounds.
+
+    *upper*, *lower*: the probe circles' centres (xy, m), *rise_m* above one another; the upper
+    circle's radius *upper_radius_m*. The funnel is a cone of half-angle :math:`\alpha`
+    (*flare_rad*). Cut by a horizontal plane, a cone whose axis leans by :math:`\beta` has its
+    section's centre off the axis by :math:`r \tan\alpha \tan\beta` towards the lean (*r*:
+    the cone's radius there, the probe circle's plus the part's outer radius *part_radius_m*),
+    so the centres climb at :math:`(1 + \tan^2\alpha)\tan\beta` per unit height, not at
+    :math:`\tan\beta`: both are undone here (to first order in :math:`\beta`).
+
+    Example:
+        >>> import numpy as np
+        >>> t = np.tan(np.radians(30.0))
+        >>> point, tilt = axis_from_levels(np.array([(1 + t * t) * 0.02 * 2e-3, 0.0]), 3e-3, 2e-3, np.zeros(2),
+        ...                                np.radians(30.0), 0.0)
+        >>> np.round(tilt, 6)  # 0.02 rad towards +x
+        array([0.02, 0.  ])
+    """
+    t = math.tan(flare_rad)
+    tilt = (upper - lower) / rise_m / (1.0 + t * t)
+    return upper - (upper_radius_m + part_radius_m) * t * tilt, tilt
+
+
+MAX_RELEVEL_M = 3e-3  # the last round moves at most this far up or down the funnel
+OUTLIER_M = 0.15e-3  # a contact this far off the others' circle is not on the funnel (fits: ≈ 0.02 mm)
+
+
+def drop_outlier(points: list[np.ndarray], tolerance_m: float) -> list[np.ndarray]:
+    """*points* without the one farthest off the circle of the rest, if it is more than *tolerance_m* off.
+
+    Example:
+        >>> ring = [np.array([0.004 * np.cos(a), 0.004 * np.sin(a), 0.0]) for a in np.linspace(0, 5, 6)]
+        >>> ring[1] = ring[1] * 0.7  # stopped short
+        >>> len(drop_outlier(ring, 1e-4)), len(drop_outlier(ring[:1] + ring[2:], 1e-4))
+        (5, 5)
+    """
+    if len(points) < 5:
+        return points
+    best: tuple[float, int] | None = None
+    for i, p in enumerate(points):
+        rest = points[:i] + points[i + 1:]
+        centre, radius, worst = fit_circle(rest)
+        off = abs(float(np.linalg.norm(p[:2] - centre)) - radius)
+        if off > tolerance_m and worst < tolerance_m and (best is None or off > best[0]):
+            best = (off, i)
+    return points if best is None else points[:best[1]] + points[best[1] + 1:]
+
+
+def tilt_rotation(tilt: np.ndarray) -> np.ndarray:
+    """The rotation taking the world's vertical onto the axis ``(tilt_x, tilt_y, 1)`` (the least turn)."""
+    axis = np.array([-tilt[1], tilt[0], 0.0])  # e_z × (tx, ty, 1)
+    size = float(np.linalg.norm(axis))
+    if size < 1e-12:
+        return np.eye(3)
+    return rotation_about(axis / size, math.atan(size))
+
+
+__all__ = ["CenterOnSocket", "axis_from_levels", "drop_outlier", "fit_circle", "tilt_rotation"]

@@ -29,7 +29,8 @@ def build(world: WorldSpec):
 
     pair = world.thread_pair()
     return KinematicRobot(**world.options, rate_hz=world.sensor.rate_hz,
-                          thread=ThreadInfo(pair.fixed.hand, pair.fixed.starts, pair.pitch_m))
+                          thread=ThreadInfo(pair.fixed.hand, pair.fixed.starts, pair.pitch_m,
+                                            pair.fixed.major_diameter_mm * 1e-3))
 
 
 def world_schema() -> dict[str, Any]:

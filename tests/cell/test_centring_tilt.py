@@ -1,0 +1,99 @@
+"""Finding a tilted socket's axis by touch: the funnel probed at two heights.
+
+The geometry first, on an exact cone (no simulation): a circle pushed sideways until it meets a
+tilted cone's inside, probed at two heights, must give back the cone's lean through
+:func:`axis_from_levels`. Then the Gen3 cell: a socket tilted 2° is found within a fraction of
+a degree, and the tool ends on its axis, tilted onto it.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from bt_insert.robot.pose import rotation_about
+from bt_insert.skills.centering import axis_from_levels, fit_circle, tilt_rotation
+
+from .cell_runs import make_cell
+
+FLARE = math.radians(30.0)
+
+
+def _touch(centre, direction, height, radius, apex, axis):
+    """How far a circle of *radius* at *height*, centred at *centre*, moves along *direction*
+    before it meets the inside of the cone (*apex*, unit *axis*, half-angle FLARE)."""
+    psi = np.linspace(0, 2 * np.pi, 720, endpoint=False)
+    ring = np.column_stack([radius * np.cos(psi), radius * np.sin(psi), np.zeros_like(psi)])
+
+    def outside(s):
+        q = np.array([centre[0], centre[1], height]) + s * np.array([direction[0], direction[1], 0.0]) + ring
+        d = q - apex
+        along = d @ axis
+        return float(np.max(np.linalg.norm(d - np.outer(along, axis), axis=1) - along * math.tan(FLARE)))
+
+    lo, hi = 0.0, 0.02
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if outside(mid) < 0 else (lo, mid)
+    return np.array([centre[0], centre[1]]) + lo * np.asarray(direction)
+
+
+@pytest.mark.parametrize("lean_deg, towards_deg", [(2.0, 30.0), (1.0, 200.0), (0.0, 0.0)])
+def test_two_probe_heights_give_back_a_tilted_cones_lean_and_axis(lean_deg, towards_deg):
+    lean = math.radians(lean_deg)
+    towards = math.radians(towards_deg)
+    true_tilt = math.tan(lean) * np.array([math.cos(towards), math.sin(towards)])  # dx/dz, dy/dz
+    axis = np.array([true_tilt[0], true_tilt[1], 1.0]) / math.hypot(1.0, *true_tilt)
+    apex = np.array([0.3e-3, -0.2e-3, -0.030])  # the cone's apex well below the mouth
+    part_r = 13.5e-3
+    centres, radii = [], []
+    heights = [0.0, -2.4e-3]
+    for z in heights:
+        start = np.array([0.3e-3, -0.2e-3]) + (z - apex[2]) * true_tilt  # near the axis at that height
+        contacts = [_touch(start, (math.cos(a), math.sin(a)), z, part_r, apex, axis)
+                    for a in np.linspace(0, 2 * np.pi, 6, endpoint=False)]
+        c, r, _ = fit_circle([np.array([p[0], p[1], 0.0]) for p in contacts])
+        centres.append(c)
+        radii.append(r)
+    point, tilt = axis_from_levels(centres[0], radii[0], heights[0] - heights[1], centres[1], FLARE, part_r)
+    # The plain centre difference overestimates the lean by 1 + tan²(30°) = 4/3: undone.
+    np.testing.assert_allclose(tilt, true_tilt, atol=math.radians(0.05))
+    on_axis = apex[:2] + (heights[0] - apex[2]) * true_tilt
+    np.testing.assert_allclose(point, on_axis, atol=0.02e-3)
+    # The tool's rotation takes the vertical onto that axis.
+    np.testing.assert_allclose(tilt_rotation(tilt)[:, 2], axis, atol=1e-4)
+
+
+def test_tilt_rotation_is_the_least_turn():
+    r = tilt_rotation(np.array([0.03, 0.0]))
+    expected = rotation_about([0.0, 1.0, 0.0], math.atan(0.03))
+    np.testing.assert_allclose(r, expected, atol=1e-12)
+    np.testing.assert_allclose(tilt_rotation(np.zeros(2)), np.eye(3))
+
+
+def test_the_cell_finds_a_socket_tilted_two_degrees_and_stands_the_tool_on_its_axis():
+    from bt_insert.benchmarks.procedures import grasp_bulb, ok
+    from bt_insert.skills import CenterOnSocket, MoveTo
+
+    tilt_deg, tilt_dir_deg = 2.0, 69.4
+    run = make_cell(socket={"offset_mm": [-0.1, 0.2], "tilt_deg": tilt_deg, "tilt_dir_deg": tilt_dir_deg,
+                            "yaw_deg": 300.0})
+    grasp_bulb(run)
+    ok(run, MoveTo(run.cell.named_targets()["socket.approach"]))
+    centring = CenterOnSocket(probes=6, rounds=2, tilt_probe_mm=2.4, timeout_s=90)
+    ok(run, centring)
+    # Where the socket really leans (evaluation only): a turn about the axis at tilt_dir_deg.
+    towards = math.radians(tilt_dir_deg - 90.0)
+    true_lean = tilt_deg * np.array([math.cos(towards), math.sin(towards)])
+    found = np.array([centring.result["tilt_x_deg"], centring.result["tilt_y_deg"]])
+    # measured (1.96, -0.92) against (1.87, -0.70)
+    assert float(np.linalg.norm(found - true_lean)) < 0.5, (found, true_lean)
+    axis = run.ctx.knowledge["socket_axis"]
+    tool = run.cell.state().tool
+    assert tool.error_to(axis)[1] < math.radians(0.3)  # the tool stands tilted on the axis found
+    # The tool axis (pointing into the socket) leans with the socket's axis (out of it).
+    lean_of_tool = -tool.z_axis
+    assert math.degrees(math.acos(float(lean_of_tool[2]))) > 1.5
+    truth = run.cell.ground_truth()
+    # The bulb stands on the socket's axis (upright, without the tilt round, it is 2° off it).
+    assert truth["part_tilt_deg"] < 0.8, truth
