@@ -87,6 +87,9 @@ def add_socket(parent, pair: ThreadPair, *, name: str = "socket", pos_m=(0, 0, 0
     return body
 
 
+FUNNEL_LINES = 192  # capsule lines making the socket's lead-in funnel
+
+
 def _add_chamfer(body, pair: ThreadPair, name: str, flare_deg: float = 30.0, depth_m: float = 0.005,
                  clearance_m: float = 0.0015) -> None:
     # A funnel of capsules above the mouth: an off-axis bulb's ridge meets it first and
@@ -99,7 +102,12 @@ def _add_chamfer(body, pair: ThreadPair, name: str, flare_deg: float = 30.0, dep
     r_bottom = r_inner + rho
     r_top = r_bottom + depth_m * math.tan(math.radians(flare_deg))
     z_bottom = socket_mouth_height_m(pair) + rho
-    n = 48
+    # Capsule lines close enough to overlap (≤ 0.6 mm apart at the top, radius 0.5 mm), so the
+    # funnel is smooth to a part that touches it: 48 lines left 1.1 mm gaps, the bulb's ridge
+    # end sank up to 0.47 mm into them depending on where round the socket it touched, and a
+    # probe circle's centre moved by 0.1 mm with the socket's yaw — enough to misread its tilt
+    # by 2° when probed at two heights.
+    n = FUNNEL_LINES
     for i in range(n):
         phi = 2 * math.pi * (i + 0.5) / n
         c, s = math.cos(phi), math.sin(phi)

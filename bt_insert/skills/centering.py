@@ -23,10 +23,15 @@ Robot-side signals only: the tool pose from the joint encoders and the F/T readi
 
 A tilted socket tilts its funnel too. With ``tilt_probe_mm``, the last regular round moves up or
 down the funnel to where its circle has ``probe_radius_mm`` and one more round probes
-``tilt_probe_mm`` deeper: the axis passes through both levels, so the two centres give its lean
-(:func:`axis_from_levels`, which undoes the cone's own section bias), and the tool is tilted onto
-it, standing on the axis at the upper level. Without it, a bulb held upright in a socket tilted
-2° threads in 1.3° off the socket's axis (inside the thread's play, so no check can see it).
+``tilt_probe_mm`` deeper, from the same start: the axis passes through both levels, so the two
+centres give its lean (:func:`axis_from_levels`, which undoes the cone's own section bias), and
+the tool is tilted onto it, standing on the axis at the upper level. Without it, a bulb held
+upright in a socket tilted 2° threads in 1.3° off the socket's axis (inside the thread's play, so
+no check can see it). The deeper level is close to the thread's top turn, so that round turns
+the tool only up at the upper level and goes down for each probe guarded: landing on the thread
+it goes on (or starts again) shallower, and with less than 1.2 mm between the levels, or
+contacts off their circle by more than 0.05 mm, it gives no tilt (the tool stays upright) rather
+than a poor one — 0.03 mm of error in a centre is 1° of tilt here.
 
 Example:
     >>> import numpy as np
@@ -110,6 +115,11 @@ class CenterOnSocket(Skill):
         self._contacts: list[np.ndarray] = []
         self._k, self._round = 0, 1
         self._upper: tuple[np.ndarray, float, float] | None = None  # (centre, radius, height) above the tilt round
+        self._upper_contacts: list[np.ndarray] = []
+        self._descended = False
+        self._tilt_skipped = False
+        self._backing_off = False
+        self._deep_m = self.tilt_probe_m
         self._go(ctx, self._centre, "lower")
 
     def _go(self, ctx: SkillContext, pose: Pose, phase: str) -> None:
@@ -136,6 +146,8 @@ class CenterOnSocket(Skill):
         phase = self._phase
         if phase == "probe":
             return self._probing(ctx, state)
+        if phase == "descend":
+            return self._descending(ctx, state)
         if phase != "settle" and not self._arrived(ctx):
             return Status.RUNNING
         if phase == "centre":
@@ -143,7 +155,12 @@ class CenterOnSocket(Skill):
         if phase == "rise":
             self._go(ctx, self._axis_pose, "centre")
             return Status.RUNNING
-        if phase == "back":
+        if phase == "back" and self._upper is not None:
+            # The deeper round turns only up at the upper level: turned down there, next to the
+            # thread's top turn, the part's thread end catches on it (stuck, measured).
+            self._go(ctx, Pose(self._centre.pos_m.copy(), state.tool.rot.copy()), "lift")
+            return Status.RUNNING
+        if phase in ("back", "lift"):
             nxt = self._probe_pose(self._k) if self._k < self.probes else self._centre
             self._go(ctx, nxt, "orient" if self._k < self.probes else "return")
             return Status.RUNNING
@@ -162,7 +179,7 @@ class CenterOnSocket(Skill):
                 self._contacts, self._k, self._round = [], 0, self._round + 1
                 self._go(ctx, self._centre, "return")
                 return Status.RUNNING
-            if self._k == self.probes and self.tilt_probe_m > 0 and self._upper is None:
+            if self._k == self.probes and self.tilt_probe_m > 0 and self._upper is None and not self._tilt_skipped:
                 # One round more, deeper down the same funnel: the two centres give the axis's tilt.
                 # It starts straight below where the upper round started, not from its centre: a
                 # round started off the axis is biased (≈ 0.3 × the start's offset, along it),
@@ -170,7 +187,8 @@ class CenterOnSocket(Skill):
                 # difference of the centres (a 0.05 mm bias over 2.4 mm would be a 1° error).
                 centre, radius, _ = fit_circle(self._contacts)
                 self._upper = (centre, radius, float(self._centre.pos_m[2]))
-                self._centre = self._centre.translated([0.0, 0.0, self.tilt_probe_m], local=True)
+                self._upper_contacts = self._contacts
+                self._deep_m = self.tilt_probe_m
                 self._contacts, self._k, self._round = [], 0, self._round + 1
                 self._go(ctx, self._centre, "return")
                 return Status.RUNNING
@@ -182,7 +200,18 @@ class CenterOnSocket(Skill):
             # with its helix turned a little further, and the contacts stop lying on one circle.
             robot.hold()
             self._phase, self._settle_until = "settle", robot.time_s + self.settle_s
+        elif phase == "settle" and robot.time_s >= self._settle_until and self._upper is not None \
+                and not self._descended:
+            # Down to the deeper level along the tool axis, guarded: a part that lands on the
+            # thread's top turn before it gets there ends the tilt round (the thread is closer
+            # than the funnel's depth leaves room for).
+            robot.tare()
+            self._from = state.tool.pos_m.copy()
+            self._target = self._probe_pose(self._k).translated([0.0, 0.0, self._deep_m], local=True)
+            robot.move_to(self._target, self.probe_speed_m_s, math.radians(60.0))
+            self._phase, self._backing_off = "descend", False
         elif phase == "settle" and robot.time_s >= self._settle_until:
+            self._descended = False
             robot.tare()  # the probe reads the contact alone
             self._from = state.tool.pos_m.copy()
             # Out along the tool's own x: the tool turned by the probe's angle, so the probe's
@@ -203,13 +232,44 @@ class CenterOnSocket(Skill):
             # Straight back off the funnel first, turning only once clear: a part that turns while
             # its ridge still touches the funnel screws itself against it (50 N measured) and is
             # knocked over in the grasp, which biases every later contact.
-            self._go(ctx, Pose(self._centre.pos_m.copy(), state.tool.rot.copy()), "back")
+            back = self._centre if self._upper is None else self._centre.translated([0.0, 0.0, self._deep_m], local=True)
+            self._go(ctx, Pose(back.pos_m.copy(), state.tool.rot.copy()), "back")
         elif travel > self.max_probe_m:
             return self._fail(ctx, Failure(
                 f"no chamfer: probe {self._k + 1} of {self.probes} travelled {travel * 1e3:.1f} mm without a "
                 f"contact (max_probe_mm = {self.max_probe_m * 1e3:g})", "max_probe_mm", travel * 1e3,
                 self.max_probe_m * 1e3))
         self.result = {"probes": len(self._contacts)}
+        return Status.RUNNING
+
+    def _descending(self, ctx: SkillContext, state) -> Status:
+        robot = ctx.robot
+        travel = float(np.linalg.norm(state.tool.pos_m - self._from))
+        if self._arrived(ctx):
+            self._descended = True
+            self._phase, self._settle_until = "settle", robot.time_s + self.settle_s
+            return Status.RUNNING
+        if self._backing_off or float(np.linalg.norm(robot.last_sample().wrench[:3])) < self.contact_n:
+            return Status.RUNNING  # (backing off a touchdown, it is still in contact for a moment)
+        # Landed on the thread's top turn on the way down. The thread is a helix, so where it
+        # is highest depends on which way the part faces: the round goes on (or starts again)
+        # that much shallower, or, with too little height left between the rounds, gives no tilt.
+        depth = travel - TOUCHDOWN_BACKOFF_M
+        if depth >= MIN_TILT_DEPTH_M:
+            ctx.event("tilt_probe_shallower", k=self._k, depth_mm=round(depth * 1e3, 3))
+            self._deep_m = depth
+            if self._k == 0:
+                self._target = self._probe_pose(0).translated([0.0, 0.0, depth], local=True)
+                robot.move_to(self._target, self.probe_speed_m_s, math.radians(60.0))
+                self._backing_off = True
+                return Status.RUNNING
+            self._contacts, self._k = [], 0
+        else:
+            ctx.event("tilt_probe_skipped", k=self._k, depth_mm=round(travel * 1e3, 3),
+                      reason=f"touched down {travel * 1e3:.2f} mm below the upper round: less than "
+                             f"{(MIN_TILT_DEPTH_M + TOUCHDOWN_BACKOFF_M) * 1e3:g} mm of room")
+            self._contacts, self._upper, self._k, self._tilt_skipped = self._upper_contacts, None, self.probes, True
+        self._go(ctx, Pose(self._centre.pos_m.copy(), state.tool.rot.copy()), "lift" if self._upper else "return")
         return Status.RUNNING
 
     def _fit_and_centre(self, ctx: SkillContext) -> Status:
@@ -220,12 +280,20 @@ class CenterOnSocket(Skill):
             # stopped 1.2 mm short, pressing down): such a contact is dropped, one at most.
             contacts = drop_outlier(contacts, OUTLIER_M)
         centre, radius, worst = fit_circle(contacts)
+        if self._upper is not None and worst > MAX_TILT_RESIDUAL_M:
+            # The deeper contacts are not one circle (the part met the funnel with another part of
+            # its thread at some probes): no tilt from them; the upper round's fit stands.
+            ctx.event("tilt_probe_skipped", residual_mm=round(worst * 1e3, 3),
+                      reason=f"the deeper round's contacts lie off a circle by {worst * 1e3:.3f} mm")
+            contacts, self._upper, self._tilt_skipped = self._upper_contacts, None, True
+            centre, radius, worst = fit_circle(contacts)
         start = self._start_pose
         tilt = np.zeros(2)
         if self._upper is not None:
             upper, upper_radius, z_upper = self._upper
             part_r = 0.5 * ctx.robot.thread.major_diameter_m
-            centre, tilt = axis_from_levels(upper, upper_radius, z_upper - float(self._centre.pos_m[2]), centre,
+            depth = z_upper - float(np.mean([p[2] for p in contacts]))
+            centre, tilt = axis_from_levels(upper, upper_radius, depth, centre,
                                             self.flare_rad, part_r if math.isfinite(part_r) else 0.0)
             size = math.atan(float(np.linalg.norm(tilt)))
             if size > self.max_tilt_rad:
@@ -296,6 +364,9 @@ def axis_from_levels(upper: np.ndarray, upper_radius_m: float, rise_m: float, lo
     return upper - (upper_radius_m + part_radius_m) * t * tilt, tilt
 
 
+MIN_TILT_DEPTH_M = 1.2e-3  # the two rounds at least this far apart, or no tilt (a 1° error per 0.03 mm)
+TOUCHDOWN_BACKOFF_M = 0.5e-3  # the deeper round stays this far above where the part touched the thread
+MAX_TILT_RESIDUAL_M = 0.05e-3  # a deeper round off its circle by more gives no tilt (fits: 0.01-0.03 mm)
 MAX_RELEVEL_M = 3e-3  # the last round moves at most this far up or down the funnel
 OUTLIER_M = 0.15e-3  # a contact this far off the others' circle is not on the funnel (fits: ≈ 0.02 mm)
 

@@ -64,6 +64,29 @@ def test_two_probe_heights_give_back_a_tilted_cones_lean_and_axis(lean_deg, towa
     np.testing.assert_allclose(tilt_rotation(tilt)[:, 2], axis, atol=1e-4)
 
 
+def test_a_deeper_round_that_lands_on_the_thread_goes_on_shallower_or_gives_no_tilt():
+    """The thread's top turn is a helix: facing one way the part clears it at the deeper level,
+    facing another it lands on it. The round then goes on shallower (or starts again), and with
+    too little height left between the rounds it gives no tilt rather than a poor one."""
+    from bt_insert.benchmarks.procedures import grasp_bulb, ok
+    from bt_insert.skills import CenterOnSocket, MoveTo
+
+    run = make_cell(socket={"offset_mm": [-0.1, 0.2], "tilt_deg": 2.0, "tilt_dir_deg": 69.4, "yaw_deg": 300.0})
+    grasp_bulb(run)
+    ok(run, MoveTo(run.cell.named_targets()["socket.approach"]))
+    events = []
+    record = run.ctx.event
+    run.ctx.event = lambda name, **kw: (events.append((name, kw)), record(name, **kw))[1]
+    deep = CenterOnSocket(probes=6, rounds=2, tilt_probe_mm=2.4, timeout_s=90)
+    ok(run, deep)
+    landed = [kw for name, kw in events if name in ("tilt_probe_shallower", "tilt_probe_skipped")]
+    assert landed, "this draw lands on the thread at 2.4 mm"
+    skipped = any(name == "tilt_probe_skipped" for name, _ in events)
+    assert ("tilt_x_deg" in deep.result) != skipped
+    if skipped:  # the tool stays upright, on the upper round's centre
+        assert run.cell.state().tool.error_to(run.cell.named_targets()["socket.approach"])[1] < math.radians(0.3)
+
+
 def test_tilt_rotation_is_the_least_turn():
     r = tilt_rotation(np.array([0.03, 0.0]))
     expected = rotation_about([0.0, 1.0, 0.0], math.atan(0.03))
@@ -75,9 +98,9 @@ def test_the_cell_finds_a_socket_tilted_two_degrees_and_stands_the_tool_on_its_a
     from bt_insert.benchmarks.procedures import grasp_bulb, ok
     from bt_insert.skills import CenterOnSocket, MoveTo
 
-    tilt_deg, tilt_dir_deg = 2.0, 69.4
-    run = make_cell(socket={"offset_mm": [-0.1, 0.2], "tilt_deg": tilt_deg, "tilt_dir_deg": tilt_dir_deg,
-                            "yaw_deg": 300.0})
+    tilt_deg, tilt_dir_deg = 2.0, 69.4  # trial 3 of campaigns/misalignment.yaml
+    run = make_cell(socket={"offset_mm": [-0.0875, 0.186], "tilt_deg": tilt_deg, "tilt_dir_deg": tilt_dir_deg,
+                            "yaw_deg": 300.6}, bulb={"yaw_deg": 199.2}, seed=1861084336)
     grasp_bulb(run)
     ok(run, MoveTo(run.cell.named_targets()["socket.approach"]))
     centring = CenterOnSocket(probes=6, rounds=2, tilt_probe_mm=2.4, timeout_s=90)
@@ -86,8 +109,8 @@ def test_the_cell_finds_a_socket_tilted_two_degrees_and_stands_the_tool_on_its_a
     towards = math.radians(tilt_dir_deg - 90.0)
     true_lean = tilt_deg * np.array([math.cos(towards), math.sin(towards)])
     found = np.array([centring.result["tilt_x_deg"], centring.result["tilt_y_deg"]])
-    # measured (1.96, -0.92) against (1.87, -0.70)
-    assert float(np.linalg.norm(found - true_lean)) < 0.5, (found, true_lean)
+    # measured (2.02, -0.77) against (1.87, -0.70)
+    assert float(np.linalg.norm(found - true_lean)) < 0.4, (found, true_lean)
     axis = run.ctx.knowledge["socket_axis"]
     tool = run.cell.state().tool
     assert tool.error_to(axis)[1] < math.radians(0.3)  # the tool stands tilted on the axis found
