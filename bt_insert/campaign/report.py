@@ -95,9 +95,11 @@ def _plot_amplitude(rows, png):
 def estimate_errors(rows) -> dict[str, Any]:
     """The robot's misalignment estimates against the ground truth, where a tree made them.
 
-    ``offset``: ``CenterOnSocket``'s socket offset (x, y) against the drawn one; ``tilt``: the
-    tool's tilt from the socket-axis estimate at the end of the screw-in (a tilt-compliant press
-    follows the socket) against the drawn tilt. Each: the pairs and the RMS error.
+    ``offset``: ``CenterOnSocket``'s socket offset (x, y) against the drawn one; ``lean``: its
+    tilt estimate (``tilt_probe_mm``; x, y components, degrees) against the drawn socket's lean;
+    ``tilt``: where no tilt was estimated, the tool's tilt from the vertical at the end of the
+    screw-in (a tilt-compliant press follows the socket) against the drawn tilt. Each: the pairs
+    and the RMS error.
     """
     out: dict[str, Any] = {}
     pairs = [((r["world.socket.offset_mm[0]"], r["world.socket.offset_mm[1]"]),
@@ -114,8 +116,10 @@ def estimate_errors(rows) -> dict[str, Any]:
         true, est = (np.array([p[i] for p in leans], dtype=float) for i in (0, 1))
         out["lean"] = {"true": true, "est": est, "n": len(leans),
                        "rms_deg": float(np.sqrt(np.mean(np.sum((est - true) ** 2, axis=1))))}
+    # The screw-in's tilt is measured from the socket-axis estimate: only where that estimate was
+    # upright (no tilt probe) is it the tool's tilt from the vertical.
     tilts = [(r[TILT], r["tilt_deg"]) for r in rows if r.get("centre_offset_x_mm") is not None
-             and r.get(TILT) is not None and r.get("tilt_deg") is not None and (r.get("engaged_turns") or 0) >= 0.99]
+             and r.get("centre_tilt_x_deg") is None and r.get(TILT) is not None and r.get("tilt_deg") is not None and (r.get("engaged_turns") or 0) >= 0.99]
     if tilts:
         t = np.array(tilts, dtype=float)
         out["tilt"] = {"true": t[:, 0], "est": t[:, 1], "n": len(t),
