@@ -119,7 +119,8 @@ def estimate_errors(rows) -> dict[str, Any]:
     # The screw-in's tilt is measured from the socket-axis estimate: only where that estimate was
     # upright (no tilt probe) is it the tool's tilt from the vertical.
     tilts = [(r[TILT], r["tilt_deg"]) for r in rows if r.get("centre_offset_x_mm") is not None
-             and r.get("centre_tilt_x_deg") is None and r.get(TILT) is not None and r.get("tilt_deg") is not None and (r.get("engaged_turns") or 0) >= 0.99]
+             and r.get("centre_tilt_x_deg") is None and r.get(TILT) is not None and r.get("tilt_deg") is not None
+             and (r.get("engaged_turns") or 0) >= 0.99]
     if tilts:
         t = np.array(tilts, dtype=float)
         out["tilt"] = {"true": t[:, 0], "est": t[:, 1], "n": len(t),

@@ -71,10 +71,10 @@ class CenterOnSocketLeaf(SkillLeaf, tag="CenterOnSocket"):
         "max_residual_mm": ParamInfo(float, "fail if the contacts lie off a circle by more", maximum=10, **POSITIVE),
         "move_speed_mm_s": ParamInfo(float, "speed of the moves between probes", maximum=200, **POSITIVE),
         "settle_s": ParamInfo(float, "hold still this long before each probe", minimum=0, maximum=5),
-        "tilt_probe_mm": ParamInfo(float, "probe one round more this far deeper and tilt the tool onto the axis the two "
-                                   "heights give (0: keep the tool's tilt)", minimum=0, maximum=20),
-        "probe_radius_mm": ParamInfo(float, "with tilt_probe_mm: the last round goes up or down the funnel to where its "
-                                     "probe circle has this radius", maximum=20, **POSITIVE),
+        "tilt_probe_mm": ParamInfo(float, "probe one round more this far deeper and tilt the tool onto the axis the "
+                                   "two heights give (0: keep the tool's tilt)", minimum=0, maximum=20),
+        "probe_radius_mm": ParamInfo(float, "with tilt_probe_mm: the last round goes up or down the funnel to where "
+                                     "its probe circle has this radius", maximum=20, **POSITIVE),
         "flare_deg": ParamInfo(float, "the funnel's flare from its axis (the socket's drawing)", minimum=5, maximum=80),
         "max_tilt_deg": ParamInfo(float, "fail if the axis found is tilted more", maximum=20, **POSITIVE),
         "force_ceiling_n": force_ceiling_param(),

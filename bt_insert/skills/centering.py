@@ -203,8 +203,8 @@ class CenterOnSocket(Skill):
         elif phase == "settle" and robot.time_s >= self._settle_until and self._upper is not None \
                 and not self._descended:
             # Down to the deeper level along the tool axis, guarded: a part that lands on the
-            # thread's top turn before it gets there ends the tilt round (the thread is closer
-            # than the funnel's depth leaves room for).
+            # thread's top turn before it gets there makes the round shallower or ends it
+            # (_descending).
             robot.tare()
             self._from = state.tool.pos_m.copy()
             self._target = self._probe_pose(self._k).translated([0.0, 0.0, self._deep_m], local=True)
@@ -232,7 +232,8 @@ class CenterOnSocket(Skill):
             # Straight back off the funnel first, turning only once clear: a part that turns while
             # its ridge still touches the funnel screws itself against it (50 N measured) and is
             # knocked over in the grasp, which biases every later contact.
-            back = self._centre if self._upper is None else self._centre.translated([0.0, 0.0, self._deep_m], local=True)
+            back = self._centre if self._upper is None else \
+                self._centre.translated([0.0, 0.0, self._deep_m], local=True)
             self._go(ctx, Pose(back.pos_m.copy(), state.tool.rot.copy()), "back")
         elif travel > self.max_probe_m:
             return self._fail(ctx, Failure(
@@ -275,9 +276,9 @@ class CenterOnSocket(Skill):
     def _fit_and_centre(self, ctx: SkillContext) -> Status:
         contacts = self._contacts
         if self._upper is not None:
-            # The deeper round runs just above the thread's top turn, where the part's own thread
-            # end can catch on it as the tool turns between probes (measured: one probe of six
-            # stopped 1.2 mm short, pressing down): such a contact is dropped, one at most.
+            # The deeper round runs just above the thread's top turn: a probe that stops short on
+            # something other than the funnel (measured before the guarded descent: one of six
+            # stopped 1.2 mm short, pressing down) is dropped, one at most.
             contacts = drop_outlier(contacts, OUTLIER_M)
         centre, radius, worst = fit_circle(contacts)
         if self._upper is not None and worst > MAX_TILT_RESIDUAL_M:
@@ -297,8 +298,8 @@ class CenterOnSocket(Skill):
                                             self.flare_rad, part_r if math.isfinite(part_r) else 0.0)
             size = math.atan(float(np.linalg.norm(tilt)))
             if size > self.max_tilt_rad:
-                return self._fail(ctx, Failure(f"the socket's axis is tilted {math.degrees(size):.2f}° (max_tilt_deg = "
-                                               f"{math.degrees(self.max_tilt_rad):g})", "max_tilt_deg",
+                return self._fail(ctx, Failure(f"the socket's axis is tilted {math.degrees(size):.2f}° "
+                                               f"(max_tilt_deg = {math.degrees(self.max_tilt_rad):g})", "max_tilt_deg",
                                                math.degrees(size), math.degrees(self.max_tilt_rad)))
         offset = np.array([centre[0] - start.pos_m[0], centre[1] - start.pos_m[1], 0.0])
         size = float(np.linalg.norm(offset))
@@ -331,8 +332,10 @@ class CenterOnSocket(Skill):
         if self._upper is None:
             self._go(ctx, axis, "centre")
             return Status.RUNNING
-        # Up to the upper level before turning back and tilting: turned down there, next to the
-        # thread's top turn, the part's thread end catches on it and screws itself in (42 N measured).
+        # At the upper level before turning back and tilting: turned down there, next to the
+        # thread's top turn, the part's thread end catches on it and screws itself in (42 N
+        # measured). The deeper round already lifts after each probe, so this move only holds
+        # the height (kept: the committed campaigns ran with it).
         self._axis_pose = axis
         here = ctx.robot.state().tool
         self._go(ctx, Pose(np.array([here.pos_m[0], here.pos_m[1], axis.pos_m[2]]), here.rot.copy()), "rise")

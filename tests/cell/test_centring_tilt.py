@@ -120,3 +120,15 @@ def test_the_cell_finds_a_socket_tilted_two_degrees_and_stands_the_tool_on_its_a
     truth = run.cell.ground_truth()
     # The bulb stands on the socket's axis (upright, without the tilt round, it is 2° off it).
     assert truth["part_tilt_deg"] < 0.8, truth
+
+
+@pytest.mark.parametrize("tilt_deg, tilt_dir_deg", [(2.0, 69.4), (1.5, 200.0)])
+def test_the_reports_lean_is_where_the_simulated_socket_points(tilt_deg, tilt_dir_deg):
+    """The campaign report compares the estimate with ``lean_deg`` of the drawn tilt: that must be
+    the direction the cell's socket axis really leans (read off the built model)."""
+    from bt_insert.campaign.report import lean_deg
+
+    run = make_cell(socket={"tilt_deg": tilt_deg, "tilt_dir_deg": tilt_dir_deg})
+    axis = run.cell.model.body("socket").id
+    z = run.cell.data.xmat[axis].reshape(3, 3)[:, 2]
+    np.testing.assert_allclose(lean_deg(tilt_deg, tilt_dir_deg), np.degrees(np.arctan(z[:2] / z[2])), atol=0.01)
