@@ -7,9 +7,13 @@
 # centres give and stand on it (a bulb held upright in a socket tilted 2° threads in 1.3° off its
 # axis: within the thread's play, but not coaxial), touch down along it, back-spin to the cue,
 # screw in free in tilt under EngageTurns' own check (advance per turn against the lead, drift
-# off the measured axis, the tool tipping over, the drive torque). When any of it fails, the attempt's handler unscrews what was engaged (three back-spin
-# turns under a light press, no cue wanted) and lifts the bulb clear to the approach pose; the
-# retry then starts the next attempt from there, re-centring first. Built from the existing
+# off the measured axis, the tool tipping over, the drive torque: its peak for a jam, its mean over
+# the last turn for a part rubbing one side of the thread). Without a tilt estimate (the deeper
+# round landed on the thread, or its contacts were off a circle) the attempt fails rather than
+# screw in upright in a socket that may lean. When any of it fails, the attempt's
+# handler unscrews what was engaged (three back-spin turns under a light press, no cue wanted)
+# and lifts the bulb clear to the approach pose; the retry then starts the next attempt from
+# there, re-centring first. Built from the existing
 # composites only: retry around a cleanup, inside the outer cleanup that always releases.
 #
 #   bt-insert run trees/bulb_insertion_recover.yaml --set world.socket.offset_mm=[0.8,0.4] --set world.socket.tilt_deg=1.5
@@ -54,7 +58,7 @@ tree:
                     sequence:
                       name: Screw in
                       children:
-                        - CenterOnSocket: {probes: 6, rounds: 2, tilt_probe_mm: 2.4, timeout_s: 90}
+                        - CenterOnSocket: {probes: 6, rounds: 2, tilt_probe_mm: 2.4, require_tilt: true, timeout_s: 90}
                         - DescendUntilForce: {force_n: $press_n, speed_mm_s: 5, max_travel_mm: 40}
                         - BackspinUntilCue:
                             press_n: $press_n
@@ -63,7 +67,7 @@ tree:
                             range_n: $range_n
                             window_ms: 100
                             max_turns: 2
-                        - EngageTurns: {turns: 2, speed_deg_s: $spin_deg_s, max_drift_mm: 0.8, max_tilt_deg: 2.5}
+                        - EngageTurns: {turns: 2, speed_deg_s: $spin_deg_s, max_drift_mm: 0.8, max_tilt_deg: 2.5, max_turning_torque_nm: 0.145}
                   handler:
                     sequence:
                       name: Back out

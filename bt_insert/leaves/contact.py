@@ -77,6 +77,8 @@ class CenterOnSocketLeaf(SkillLeaf, tag="CenterOnSocket"):
                                      "its probe circle has this radius", maximum=20, **POSITIVE),
         "flare_deg": ParamInfo(float, "the funnel's flare from its axis (the socket's drawing)", minimum=5, maximum=80),
         "max_tilt_deg": ParamInfo(float, "fail if the axis found is tilted more", maximum=20, **POSITIVE),
+        "require_tilt": ParamInfo(bool, "with tilt_probe_mm: fail rather than go on without a tilt estimate "
+                                  "(the tool upright in a socket that may lean)"),
         "force_ceiling_n": force_ceiling_param(),
         "timeout_s": timeout_param(),
     }

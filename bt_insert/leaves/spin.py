@@ -144,6 +144,8 @@ class EngageTurnsLeaf(SkillLeaf, tag="EngageTurns"):
         "max_tilt_deg": ParamInfo(float, "fail if the tool axis tilts more than this from it", maximum=20, **POSITIVE),
         "advance_tolerance": ParamInfo(float, "fail if the advance per turn departs from the lead by more than "
                                               "this fraction (cross-threading, a jam)", maximum=1, **POSITIVE, unit=""),
+        "max_turning_torque_nm": ParamInfo(float, "fail if the drive torque averaged over the last turn exceeds this "
+                                           "(a part rubbing one side of the thread; 0: off)", minimum=0, maximum=10),
     }
     OUTPUTS = {
         "engaged_turns": OutputInfo("engaged_turns", "forward turns made"),
@@ -152,6 +154,7 @@ class EngageTurnsLeaf(SkillLeaf, tag="EngageTurns"):
         "drift_mm": OutputInfo("drift_mm", "the tool's distance from the axis it was brought to"),
         "tilt_deg": OutputInfo("tilt_deg", "the tool axis' angle to it"),
         "advance_ratio": OutputInfo("advance_ratio", "advance per turn / lead, after the first quarter turn"),
+        "turning_torque_nm": OutputInfo("turning_torque_nm", "the drive torque averaged over the last turn"),
     }
 
     @classmethod

@@ -84,8 +84,9 @@ class CenterOnSocket(Skill):
                  max_residual_mm: float = 0.6, move_speed_mm_s: float = 20.0, settle_s: float = 0.1,
                  force_ceiling_n: float = 40.0, timeout_s: float = 60.0, nominal_target: str = "socket.approach",
                  tilt_probe_mm: float = 0.0, probe_radius_mm: float = 3.9, flare_deg: float = 30.0,
-                 max_tilt_deg: float = 3.0):
+                 max_tilt_deg: float = 3.0, require_tilt: bool = False):
         super().__init__()
+        self.require_tilt = require_tilt
         self.tilt_probe_m = tilt_probe_mm * 1e-3
         self.probe_radius_m = probe_radius_mm * 1e-3
         self.flare_rad = math.radians(flare_deg)
@@ -118,6 +119,7 @@ class CenterOnSocket(Skill):
         self._upper_contacts: list[np.ndarray] = []
         self._descended = False
         self._tilt_skipped = False
+        self._skip_reason = ""
         self._backing_off = False
         self._deep_m = self.tilt_probe_m
         self._go(ctx, self._centre, "lower")
@@ -266,9 +268,10 @@ class CenterOnSocket(Skill):
                 return Status.RUNNING
             self._contacts, self._k = [], 0
         else:
-            ctx.event("tilt_probe_skipped", k=self._k, depth_mm=round(travel * 1e3, 3),
-                      reason=f"touched down {travel * 1e3:.2f} mm below the upper round: less than "
-                             f"{(MIN_TILT_DEPTH_M + TOUCHDOWN_BACKOFF_M) * 1e3:g} mm of room")
+            reason = (f"touched down {travel * 1e3:.2f} mm below the upper round: less than "
+                      f"{(MIN_TILT_DEPTH_M + TOUCHDOWN_BACKOFF_M) * 1e3:g} mm of room")
+            ctx.event("tilt_probe_skipped", k=self._k, depth_mm=round(travel * 1e3, 3), reason=reason)
+            self._skip_reason = reason
             self._contacts, self._upper, self._k, self._tilt_skipped = self._upper_contacts, None, self.probes, True
         self._go(ctx, Pose(self._centre.pos_m.copy(), state.tool.rot.copy()), "lift" if self._upper else "return")
         return Status.RUNNING
@@ -284,10 +287,13 @@ class CenterOnSocket(Skill):
         if self._upper is not None and worst > MAX_TILT_RESIDUAL_M:
             # The deeper contacts are not one circle (the part met the funnel with another part of
             # its thread at some probes): no tilt from them; the upper round's fit stands.
-            ctx.event("tilt_probe_skipped", residual_mm=round(worst * 1e3, 3),
-                      reason=f"the deeper round's contacts lie off a circle by {worst * 1e3:.3f} mm")
+            self._skip_reason = f"the deeper round's contacts lie off a circle by {worst * 1e3:.3f} mm"
+            ctx.event("tilt_probe_skipped", residual_mm=round(worst * 1e3, 3), reason=self._skip_reason)
             contacts, self._upper, self._tilt_skipped = self._upper_contacts, None, True
             centre, radius, worst = fit_circle(contacts)
+        if self._tilt_skipped and self.require_tilt:
+            return self._fail(ctx, Failure(
+                f"no tilt estimate: {self._skip_reason} (require_tilt = true: the socket may lean)", "require_tilt"))
         start = self._start_pose
         tilt = np.zeros(2)
         if self._upper is not None:

@@ -21,6 +21,13 @@ cue's drop is still finishing when the screw-in starts), :math:`L` the lead and 
 turns. The check fails on :math:`e_\perp >` ``max_drift_mm``, :math:`\theta >` ``max_tilt_deg``,
 or, after ``check_turns`` more, :math:`|r - 1| >` ``advance_tolerance`` (early: :math:`r < 0.5`).
 
+A part that threads in at the edge of the thread's play — tilted or pushed to one side by a
+poor socket-axis estimate — still advances one lead per turn, but its ridge rubs one side of
+the mate's: the drive torque runs higher all the way. With ``max_turning_torque_nm`` set, the
+mean drive torque over the last ``torque_window_turns`` (once they have been made after
+settling) must stay below it. The bound belongs to the thread, press and friction (measured on
+the E27 at 5 N: 0.12-0.136 N·m coaxial, 0.144-0.165 N·m for most parts that ended > 1° off).
+
 Example:
     >>> from bt_insert.robot.pose import Pose
     >>> down = [0, 1, 0, 0]  # the tool's +z points down, into the socket
@@ -37,6 +44,7 @@ Example:
 from __future__ import annotations
 
 import math
+from collections import deque
 
 import numpy as np
 
@@ -47,7 +55,8 @@ class EngagementCheck:
     """Compares the screw-in's advance, drift and tilt with a thread's (module docstring)."""
 
     def __init__(self, reference: Pose, lead_m: float, *, max_drift_mm: float = 0.8, max_tilt_deg: float = 1.0,
-                 advance_tolerance: float = 0.15, settle_turns: float = 0.25, check_turns: float = 0.5):
+                 advance_tolerance: float = 0.15, settle_turns: float = 0.25, check_turns: float = 0.5,
+                 max_turning_torque_nm: float = 0.0, torque_window_turns: float = 1.0):
         self.p0 = reference.pos_m.copy()
         self.z0 = reference.z_axis.copy()
         self.lead_m = float(lead_m)
@@ -56,14 +65,18 @@ class EngagementCheck:
         self.advance_tolerance = advance_tolerance
         self.settle_turns = settle_turns
         self.check_turns = check_turns
+        self.max_turning_torque_nm = max_turning_torque_nm
+        self.torque_window_turns = torque_window_turns
+        self._torques: deque[tuple[float, float]] = deque()  # (turns, |drive torque|) since settling
+        self.turning_torque_nm = math.nan
         self._settled: tuple[float, float] | None = None  # (advance, turns) once settled
         self.drift_mm = 0.0
         self.tilt_deg = 0.0
         self.advance_mm = 0.0
         self.advance_ratio = math.nan
 
-    def update(self, tool: Pose, turns: float) -> str | None:
-        """Feed the tool pose after *turns*; a failure reason, or ``None`` while it looks right."""
+    def update(self, tool: Pose, turns: float, torque_nm: float = math.nan) -> str | None:
+        """Feed the tool pose and drive torque after *turns*; a failure reason, or ``None`` while it looks right."""
         d = tool.pos_m - self.p0
         a = float(d @ self.z0)
         drift = float(np.linalg.norm(d - a * self.z0))
@@ -80,12 +93,31 @@ class EngagementCheck:
             return (f"tilted: the tool axis turned {math.degrees(tilt):.2f}° off the approach axis "
                     f"(max_tilt_deg = {math.degrees(self.max_tilt_rad):g}) after {turns:.2f} turns")
         a1, n1 = self._settled
+        binding = self._binding(turns, torque_nm, n1)
+        if binding is not None:
+            return binding
         span = turns - n1
         if span > 1e-6:
             self.advance_ratio = (a - a1) / (self.lead_m * span)
         if span >= self.check_turns and self.advance_ratio < 0.5:
             return (f"cross-thread suspected: {self.advance_ratio:.2f} × lead in {span:.2f} turn "
                     "(a thread advances one lead per turn)")
+        return None
+
+    def _binding(self, turns: float, torque_nm: float, settled_turns: float) -> str | None:
+        if not math.isfinite(torque_nm):
+            return None
+        window = self._torques
+        window.append((turns, abs(torque_nm)))
+        while window and window[0][0] < turns - self.torque_window_turns:
+            window.popleft()
+        if turns - settled_turns < self.torque_window_turns:
+            return None
+        self.turning_torque_nm = sum(t for _, t in window) / len(window)
+        if 0 < self.max_turning_torque_nm < self.turning_torque_nm:
+            return (f"binding: the drive torque averaged {self.turning_torque_nm:.3f} N·m over the last "
+                    f"{self.torque_window_turns:g} turn (max_turning_torque_nm = {self.max_turning_torque_nm:g}): "
+                    f"threading off axis suspected after {turns:.2f} turns")
         return None
 
     def final(self, turns: float) -> str | None:
@@ -99,7 +131,7 @@ class EngagementCheck:
 
     def outputs(self) -> dict[str, float]:
         return {"drift_mm": self.drift_mm, "tilt_deg": self.tilt_deg, "advance_mm": self.advance_mm,
-                "advance_ratio": self.advance_ratio}
+                "advance_ratio": self.advance_ratio, "turning_torque_nm": self.turning_torque_nm}
 
 
 __all__ = ["EngagementCheck"]

@@ -223,11 +223,11 @@ class EngageTurns(Turning):
                  torque_limit_nm: float = 1.0, stall_fraction: float = 0.3, stall_time_s: float = 0.5,
                  force_ceiling_n: float = 40.0, timeout_s: float | None = None, compliant: bool = True,
                  ratchet: bool = True, max_drift_mm: float = 0.8, max_tilt_deg: float = 1.0,
-                 advance_tolerance: float = 0.15):
+                 advance_tolerance: float = 0.15, max_turning_torque_nm: float = 0.0):
         super().__init__()
         self.ratchet_enabled = ratchet
         self.check_limits = {"max_drift_mm": max_drift_mm, "max_tilt_deg": max_tilt_deg,
-                             "advance_tolerance": advance_tolerance}
+                             "advance_tolerance": advance_tolerance, "max_turning_torque_nm": max_turning_torque_nm}
         self.turns = turns
         self.speed_rad_s = math.radians(speed_deg_s)
         self.press_n = press_n
@@ -265,7 +265,8 @@ class EngageTurns(Turning):
         done = self.done_turns(ctx)
         # The limit is on the drive torque low-passed over 50 ms at 1 kHz (the force monitor).
         torque = ctx.monitor.peak_torque_nm
-        off_thread = self._check.update(robot.state().tool, done) if not self._ratchet.active else None
+        off_thread = (self._check.update(robot.state().tool, done, ctx.monitor.torque_filt_nm)
+                      if not self._ratchet.active else None)
         self.result = {"engaged_turns": done, "peak_torque_nm": torque, "ratchets": self.ratchets,
                        **self._check.outputs()}
         if busy is not None:

@@ -65,6 +65,35 @@ def test_the_screw_in_check_sees_a_part_that_does_not_advance_drifts_or_tips():
     assert done.final(1.0).startswith("advance 1.50 × lead per turn")
 
 
+def _screw_in(check: EngagementCheck, torque_nm, turns: float = 2.0, steps: int = 400) -> str | None:
+    """Feed *check* a coaxial screw-in, one lead per turn, with the drive torque ``torque_nm(turn)``."""
+    down = [0, 1, 0, 0]
+    for k in range(steps + 1):
+        n = turns * k / steps
+        reason = check.update(Pose.from_xyz_quat([0.5, 0.0, 0.2 - 0.003629 * n], down), n, torque_nm(n))
+        if reason is not None:
+            return reason
+    return check.final(turns)
+
+
+def test_the_screw_in_check_sees_a_part_rubbing_one_side_by_its_drive_torque():
+    """A part at the edge of the thread's play advances a lead per turn but turns harder: the
+    mean drive torque over the last turn gives it away, once a whole turn has been made."""
+    start = Pose.from_xyz_quat([0.5, 0.0, 0.2], [0, 1, 0, 0])
+    coaxial = EngagementCheck(start, lead_m=0.003629, max_turning_torque_nm=0.145)
+    assert _screw_in(coaxial, lambda n: 0.13) is None
+    assert abs(coaxial.turning_torque_nm - 0.13) < 1e-9
+    # A start-up transient alone (0.22 N·m for the first tenth of a turn) is no binding.
+    assert _screw_in(EngagementCheck(start, lead_m=0.003629, max_turning_torque_nm=0.145),
+                     lambda n: 0.22 if n < 0.1 else 0.13) is None
+    rubbing = EngagementCheck(start, lead_m=0.003629, max_turning_torque_nm=0.145)
+    reason = _screw_in(rubbing, lambda n: 0.16)
+    assert reason is not None and reason.startswith("binding: the drive torque averaged 0.160 N·m over the last 1 turn")
+    assert "after 1.25 turns" in reason  # one whole turn after the quarter turn's settling
+    # Off (the default), the same torque passes.
+    assert _screw_in(EngagementCheck(start, lead_m=0.003629), lambda n: 0.16) is None
+
+
 def _rig(tmp_path, *sets) -> RunDir:
     out = tmp_path / "run"
     args = [a for s in sets for a in ("--set", s)]

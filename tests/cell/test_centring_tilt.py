@@ -87,6 +87,24 @@ def test_a_deeper_round_that_lands_on_the_thread_goes_on_shallower_or_gives_no_t
         assert run.cell.state().tool.error_to(run.cell.named_targets()["socket.approach"])[1] < math.radians(0.3)
 
 
+def test_without_a_tilt_estimate_require_tilt_fails_rather_than_go_on_upright():
+    """Trial 5 of campaigns/misalignment.yaml (socket tilted 1.8°): the deeper round's contacts
+    lie off a circle, so no tilt comes of it. Upright, that bulb would thread in 1.1° off the
+    socket's axis and be reported threaded; with require_tilt the skill fails and says why."""
+    from bt_insert.benchmarks.procedures import grasp_bulb, ok
+    from bt_insert.skills import CenterOnSocket, MoveTo, run_skill
+
+    run = make_cell(socket={"offset_mm": [0.2036, -0.1824], "tilt_deg": 1.797, "tilt_dir_deg": 207.96,
+                            "yaw_deg": 248.60}, bulb={"yaw_deg": 36.81}, seed=1139981505)
+    grasp_bulb(run)
+    ok(run, MoveTo(run.cell.named_targets()["socket.approach"]))
+    centring = CenterOnSocket(probes=6, rounds=2, tilt_probe_mm=2.4, require_tilt=True, timeout_s=90)
+    assert run_skill(run.ctx, centring).name == "FAILURE"
+    assert centring.failure.limit == "require_tilt", centring.failure
+    assert str(centring.failure).startswith("no tilt estimate: "), centring.failure
+    assert "socket_axis" not in run.ctx.knowledge  # nothing published for the screw-in to trust
+
+
 def test_tilt_rotation_is_the_least_turn():
     r = tilt_rotation(np.array([0.03, 0.0]))
     expected = rotation_about([0.0, 1.0, 0.0], math.atan(0.03))
