@@ -29,9 +29,10 @@ the tool is tilted onto it, standing on the axis at the upper level. Without it,
 upright in a socket tilted 2° threads in 1.3° off the socket's axis (inside the thread's play, so
 no check can see it). The deeper level is close to the thread's top turn, so that round turns
 the tool only up at the upper level and goes down for each probe guarded: landing on the thread
-it goes on (or starts again) shallower, and with less than 1.2 mm between the levels, or
-contacts off their circle by more than 0.05 mm, it gives no tilt (the tool stays upright) rather
-than a poor one — 0.03 mm of error in a centre is 1° of tilt here.
+it goes on (or starts again) shallower, and with less than 0.8 mm between the levels, or
+contacts off their circle by more than 0.05 mm (0.02 mm with the levels less than 1.2 mm apart),
+it gives no tilt (the tool stays upright; with ``require_tilt`` the skill fails) rather than a
+poor one — 0.03 mm of error in a centre is 1° of tilt at 1.7 mm.
 
 Example:
     >>> import numpy as np
@@ -74,7 +75,8 @@ class CenterOnSocket(Skill):
     Limits: each probe stops at ``max_probe_mm`` of travel without a contact (FAILURE: "no
     chamfer"), the fitted centre must lie within ``max_offset_mm`` of where the tool started and
     the contacts on a circle within ``max_residual_mm``, the axis within ``max_tilt_deg`` of the
-    vertical (with ``tilt_probe_mm``), the force ceiling and the timeout.
+    vertical (with ``tilt_probe_mm``; with ``require_tilt`` too, FAILURE when the deeper round
+    gives no tilt), the force ceiling and the timeout.
     """
 
     requires = frozenset({"move_to", "move_velocity"})
@@ -284,7 +286,10 @@ class CenterOnSocket(Skill):
             # stopped 1.2 mm short, pressing down) is dropped, one at most.
             contacts = drop_outlier(contacts, OUTLIER_M)
         centre, radius, worst = fit_circle(contacts)
-        if self._upper is not None and worst > MAX_TILT_RESIDUAL_M:
+        gate = MAX_TILT_RESIDUAL_M
+        if self._upper is not None and self._upper[2] - float(np.mean([p[2] for p in contacts])) < SHALLOW_TILT_DEPTH_M:
+            gate = MAX_SHALLOW_TILT_RESIDUAL_M  # a centre's error weighs more on a shallow lean
+        if self._upper is not None and worst > gate:
             # The deeper contacts are not one circle (the part met the funnel with another part of
             # its thread at some probes): no tilt from them; the upper round's fit stands.
             self._skip_reason = f"the deeper round's contacts lie off a circle by {worst * 1e3:.3f} mm"
@@ -373,7 +378,13 @@ def axis_from_levels(upper: np.ndarray, upper_radius_m: float, rise_m: float, lo
     return upper - (upper_radius_m + part_radius_m) * t * tilt, tilt
 
 
-MIN_TILT_DEPTH_M = 1.2e-3  # the two rounds at least this far apart, or no tilt (a 1° error per 0.03 mm)
+# The two rounds at least this far apart, or no tilt: 0.03 mm of error in a centre is a 1° error
+# at 1.7 mm (and 2° at 0.8 mm), so a shallow round must fit its circle closer. Measured on the
+# misalignment campaign's draws that touched down (16 of 100 at 1.2 mm): at 0.8 mm, 10 of 16 gave a
+# tilt, 9 of them 0.03-0.57° off and fitted to 0.006-0.012 mm, the tenth 2.45° off at 0.041 mm.
+MIN_TILT_DEPTH_M = 0.8e-3
+SHALLOW_TILT_DEPTH_M = 1.2e-3
+MAX_SHALLOW_TILT_RESIDUAL_M = 0.02e-3
 TOUCHDOWN_BACKOFF_M = 0.5e-3  # the deeper round stays this far above where the part touched the thread
 MAX_TILT_RESIDUAL_M = 0.05e-3  # a deeper round off its circle by more gives no tilt (fits: 0.01-0.03 mm)
 MAX_RELEVEL_M = 3e-3  # the last round moves at most this far up or down the funnel

@@ -211,8 +211,9 @@ class EngageTurns(Turning):
     threading in, so a small socket error is absorbed (paper Sec. 4.3). The screw-in must look
     like a thread (:class:`~bt_insert.skills.engagement.EngagementCheck`, robot-side signals
     only): the tool stays within ``max_drift_mm`` and ``max_tilt_deg`` of the axis it was brought
-    to (the socket-axis estimate if a skill made one, else the axis of the last contact) and
-    advances one lead per turn within ``advance_tolerance``; else FAILURE naming the signature —
+    to (the socket-axis estimate if a skill made one, else the axis of the last contact),
+    advances one lead per turn within ``advance_tolerance`` and, with ``max_turning_torque_nm``,
+    turns no harder than that on average over the last turn; else FAILURE naming the signature —
     it would rather fail than report a part threaded off its axis. SUCCESS once ``turns`` have
     been made (counted on the tool's own rotation); the spin then stops and the press is kept.
     """
