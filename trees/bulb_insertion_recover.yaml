@@ -9,8 +9,8 @@
 # screw in free in tilt under EngageTurns' own check (advance per turn against the lead, drift
 # off the measured axis, the tool tipping over, the drive torque: its peak for a jam, its mean over
 # the last turn for a part rubbing one side of the thread). Without a tilt estimate (the deeper
-# round landed on the thread, or its contacts were off a circle) the attempt fails rather than
-# screw in upright in a socket that may lean. When any of it fails, the attempt's
+# round landed on the thread with less than 0.8 mm of room, or its contacts were off a circle) the
+# attempt fails rather than screw in upright in a socket that may lean. When any of it fails, the attempt's
 # handler unscrews what was engaged (three back-spin turns under a light press, no cue wanted)
 # and lifts the bulb clear to the approach pose; the retry then starts the next attempt from
 # there, re-centring first. Built from the existing
@@ -25,6 +25,7 @@ params:
   range_n: 5         # cue threshold (N)
   spin_deg_s: 60     # back-spin and screw-in speed (°/s)
   attempts: 3        # screw-in attempts in all
+  turning_torque_nm: 0.145  # mean screw-in torque that means rubbing (measured: E27, 5 N press, gen3)
 
 world:
   robot: gen3              # robots/gen3; or drill (the rig)
@@ -67,7 +68,7 @@ tree:
                             range_n: $range_n
                             window_ms: 100
                             max_turns: 2
-                        - EngageTurns: {turns: 2, speed_deg_s: $spin_deg_s, max_drift_mm: 0.8, max_tilt_deg: 2.5, max_turning_torque_nm: 0.145}
+                        - EngageTurns: {turns: 2, speed_deg_s: $spin_deg_s, max_drift_mm: 0.8, max_tilt_deg: 2.5, max_turning_torque_nm: $turning_torque_nm}
                   handler:
                     sequence:
                       name: Back out

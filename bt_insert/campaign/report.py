@@ -3,8 +3,10 @@
 Per tree: the true-success rate with its Wilson interval, false successes and defects; success
 against the socket's radial offset and its tilt (binned, where the campaign varies them); the
 back-spin turns before the cue; the cue amplitude against the misalignment; the failure modes
-by leaf and limit; and the confusion table of the tree's status against the ground-truth
-outcome — where a false success would show.
+by leaf and limit; the confusion table of the tree's status against the ground-truth
+outcome — where a false success would show; the misalignment estimates against the truth; and
+the screw-in's drive torque (robot-side) against how far off the socket's axis the part ended
+(ground truth), where a bound on that torque would separate them.
 """
 
 from __future__ import annotations
@@ -89,6 +91,55 @@ def _plot_amplitude(rows, png):
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("cue: filtered spike [N]")
     axes[0].legend()
+    return save_figure(fig, png, 120)
+
+
+def turning_torques(rows, trees) -> dict[str, dict[str, list[tuple[float, float]]]]:
+    """Per tree, (``turning_torque_nm``, ``part_tilt_deg``) of its screw-ins, by what became of them.
+
+    ``threaded`` and ``not``: the runs the tree reported SUCCESS on, by their true outcome — a
+    bound on the torque must pass the first and would have caught the second (false
+    successes). ``caught``: the runs that failed on the bound (their torque; the part's pose
+    after backing out says nothing, its tilt is NaN).
+    """
+    out: dict[str, dict[str, list[tuple[float, float]]]] = {}
+    for tree in trees:
+        pts: dict[str, list[tuple[float, float]]] = {"threaded": [], "not": [], "caught": []}
+        for r in rows:
+            torque, tilt = r.get("turning_torque_nm"), r.get("part_tilt_deg")
+            if r["tree"] != tree or torque is None or not math.isfinite(torque):
+                continue
+            if str(r.get("failure_reason") or "").startswith("binding"):
+                pts["caught"].append((float(torque), math.nan))
+            elif r.get("status") == "SUCCESS" and tilt is not None:
+                pts["threaded" if r.get("outcome") == "threaded" else "not"].append((float(torque), float(tilt)))
+        if any(pts.values()):
+            out[tree] = pts
+    return out
+
+
+def _span_nm(values: list[float]) -> str:
+    return f"{min(values):.3f}–{max(values):.3f} N·m" if values else "none"
+
+
+def _plot_torques(torques, png):
+    if not torques:
+        return None
+    plt = agg_pyplot()
+    fig, axes = plt.subplots(1, len(torques), figsize=(4.2 * len(torques), 3.4), sharey=True, squeeze=False)
+    for ax, (tree, pts) in zip(axes[0], torques.items()):
+        for key, colour, label in (("threaded", "tab:green", "SUCCESS, threaded"),
+                                   ("not", "tab:red", "SUCCESS, not threaded")):
+            if pts[key]:
+                ax.scatter([p[0] for p in pts[key]], [p[1] for p in pts[key]], s=12, c=colour, label=label)
+        if pts["caught"]:  # a rug on the axis: their final pose says nothing
+            ax.plot([p[0] for p in pts["caught"]], [0.0] * len(pts["caught"]), "|", color="tab:orange", ms=14,
+                    label="failed on the bound")
+        ax.set_title(tree)
+        ax.set_xlabel("drive torque, mean over the last turn [N·m]")
+        ax.grid(alpha=0.3)
+        ax.legend()
+    axes[0][0].set_ylabel("part's tilt off the socket axis [°] (truth)")
     return save_figure(fig, png, 120)
 
 
@@ -262,6 +313,21 @@ def write_report(out: Path, rows: list[dict[str, Any]], summary: dict[str, Any])
             lines.append(f"- Socket tilt as the tool's tilt after a tilt-compliant screw-in: RMS error "
                          f"{errors['tilt']['rms_deg']:.2f}° over {errors['tilt']['n']} trials that screwed in.")
         lines += ["", "![estimates](figures/estimates.png)", ""]
+    torques = turning_torques(rows, trees)
+    png = _plot_torques(torques, figs / "turning_torque.png")
+    if png is not None:
+        lines += ["## The screw-in's drive torque against the outcome", "",
+                  "The drive torque averaged over the screw-in's last turn (`turning_torque_nm`, what "
+                  "`EngageTurns`' `max_turning_torque_nm` bounds) against how far the part ended off the socket's "
+                  "axis, for the runs the tree reported SUCCESS on; the runs that failed on the bound are a rug on "
+                  "the axis (backed out, their final pose says nothing).", ""]
+        for tree, pts in torques.items():
+            good = [p[0] for p in pts["threaded"]]
+            bad = [p[0] for p in pts["not"]]
+            caught = [p[0] for p in pts["caught"]]
+            lines.append(f"- {tree}: SUCCESS and threaded {len(good)} ({_span_nm(good)}), SUCCESS and not threaded "
+                         f"{len(bad)} ({_span_nm(bad)}), failed on the bound {len(caught)} ({_span_nm(caught)}).")
+        lines += ["", "![turning torque](figures/turning_torque.png)", ""]
     path = out / "report.md"
     path.write_text("\n".join(lines))
     return path

@@ -32,7 +32,7 @@ the tool only up at the upper level and goes down for each probe guarded: landin
 it goes on (or starts again) shallower, and with less than 0.8 mm between the levels, or
 contacts off their circle by more than 0.05 mm (0.02 mm with the levels less than 1.2 mm apart),
 it gives no tilt (the tool stays upright; with ``require_tilt`` the skill fails) rather than a
-poor one — 0.03 mm of error in a centre is 1° of tilt at 1.7 mm.
+poor one — 0.03 mm of error in a centre is 0.55° of tilt at 2.4 mm, 1.6° at 0.8 mm.
 
 Example:
     >>> import numpy as np
@@ -296,9 +296,6 @@ class CenterOnSocket(Skill):
             ctx.event("tilt_probe_skipped", residual_mm=round(worst * 1e3, 3), reason=self._skip_reason)
             contacts, self._upper, self._tilt_skipped = self._upper_contacts, None, True
             centre, radius, worst = fit_circle(contacts)
-        if self._tilt_skipped and self.require_tilt:
-            return self._fail(ctx, Failure(
-                f"no tilt estimate: {self._skip_reason} (require_tilt = true: the socket may lean)", "require_tilt"))
         start = self._start_pose
         tilt = np.zeros(2)
         if self._upper is not None:
@@ -330,6 +327,9 @@ class CenterOnSocket(Skill):
             return self._fail(ctx, Failure(f"the socket's axis is {size * 1e3:.2f} mm away "
                                            f"(max_offset_mm = {self.max_offset_m * 1e3:g})", "max_offset_mm",
                                            size * 1e3, self.max_offset_m * 1e3))
+        if self._tilt_skipped and self.require_tilt:  # (the centre found is in the result all the same)
+            return self._fail(ctx, Failure(
+                f"no tilt estimate: {self._skip_reason} (require_tilt = true: the socket may lean)", "require_tilt"))
         axis = Pose(start.pos_m + offset, tilt_rotation(tilt) @ start.rot)
         ctx.knowledge["socket_axis"] = axis
         lean: dict[str, float] = {}
@@ -378,8 +378,9 @@ def axis_from_levels(upper: np.ndarray, upper_radius_m: float, rise_m: float, lo
     return upper - (upper_radius_m + part_radius_m) * t * tilt, tilt
 
 
-# The two rounds at least this far apart, or no tilt: 0.03 mm of error in a centre is a 1° error
-# at 1.7 mm (and 2° at 0.8 mm), so a shallow round must fit its circle closer. Measured on the
+# The two rounds at least this far apart, or no tilt: 0.03 mm of error in a centre is a 0.55° error
+# at 2.4 mm and 1.6° at 0.8 mm (axis_from_levels' 1 + tan²α included), so a shallow round must fit
+# its circle closer. Measured on the
 # misalignment campaign's draws that touched down (16 of 100 at 1.2 mm): at 0.8 mm, 10 of 16 gave a
 # tilt, 9 of them 0.03-0.57° off and fitted to 0.006-0.012 mm, the tenth 2.45° off at 0.041 mm.
 MIN_TILT_DEPTH_M = 0.8e-3

@@ -3,8 +3,8 @@ r"""Is the part threading in as a thread should? What the robot itself can tell 
 A part that engages its thread correctly goes in by one lead per turn along the axis it was
 brought to, and stays on that axis. A part that started on the wrong turn, or on one side,
 does not: it advances too little or too much, drifts sideways, or tips. Only robot-side signals
-are used — the tool pose from the joint encoders (forward kinematics) and the turns made — never
-the simulation's ground truth, so the same check runs on hardware.
+are used — the tool pose from the joint encoders (forward kinematics), the turns made and the
+drive's torque — never the simulation's ground truth, so the same check runs on hardware.
 
 With :math:`p_0, z_0` a point on the expected axis and its direction (the axis of the last
 contact, or a socket-axis estimate), the tool position :math:`p` and axis :math:`z`:
@@ -25,7 +25,9 @@ A part that threads in at the edge of the thread's play — tilted or pushed to 
 poor socket-axis estimate — still advances one lead per turn, but its ridge rubs one side of
 the mate's: the drive torque runs higher all the way. With ``max_turning_torque_nm`` set, the
 mean drive torque over the last ``torque_window_turns`` (once they have been made after
-settling) must stay below it. The bound belongs to the thread, press and friction (measured on
+settling; a screw-in too short for that is judged at its end on what it made) must stay below
+it. A robot that reports no drive torque (NaN) cannot be held to the bound: the check then
+says so rather than pass. The bound belongs to the thread, press and friction (measured on
 the E27 at 5 N: 0.12-0.136 N·m coaxial, 0.144-0.165 N·m for most parts that ended > 1° off).
 
 Example:
@@ -69,6 +71,7 @@ class EngagementCheck:
         self.torque_window_turns = torque_window_turns
         self._torques: deque[tuple[float, float]] = deque()  # (turns, |drive torque|) since settling
         self.turning_torque_nm = math.nan
+        self.limit = ""  # the bound the last failure tripped ("" for the pose and advance checks)
         self._settled: tuple[float, float] | None = None  # (advance, turns) once settled
         self.drift_mm = 0.0
         self.tilt_deg = 0.0
@@ -104,24 +107,36 @@ class EngagementCheck:
                     "(a thread advances one lead per turn)")
         return None
 
-    def _binding(self, turns: float, torque_nm: float, settled_turns: float) -> str | None:
-        if not math.isfinite(torque_nm):
-            return None
+    def _binding(self, turns: float, torque_nm: float, settled_turns: float, *, final: bool = False) -> str | None:
         window = self._torques
-        window.append((turns, abs(torque_nm)))
-        while window and window[0][0] < turns - self.torque_window_turns:
-            window.popleft()
-        if turns - settled_turns < self.torque_window_turns:
+        if not final:
+            if not math.isfinite(torque_nm):
+                if self.max_turning_torque_nm > 0:
+                    self.limit = "max_turning_torque_nm"
+                    return "binding cannot be checked: the robot reports no drive torque (max_turning_torque_nm set)"
+                return None
+            window.append((turns, abs(torque_nm)))
+            while window and window[0][0] < turns - self.torque_window_turns:
+                window.popleft()
+            if turns - settled_turns < self.torque_window_turns:
+                return None
+        if not window:
             return None
         self.turning_torque_nm = sum(t for _, t in window) / len(window)
         if 0 < self.max_turning_torque_nm < self.turning_torque_nm:
+            self.limit = "max_turning_torque_nm"
+            span = min(self.torque_window_turns, turns - settled_turns)
             return (f"binding: the drive torque averaged {self.turning_torque_nm:.3f} N·m over the last "
-                    f"{self.torque_window_turns:g} turn (max_turning_torque_nm = {self.max_turning_torque_nm:g}): "
+                    f"{span:.3g} turn (max_turning_torque_nm = {self.max_turning_torque_nm:g}): "
                     f"threading off axis suspected after {turns:.2f} turns")
         return None
 
     def final(self, turns: float) -> str | None:
-        """At the end of the screw-in: the advance per turn against the lead."""
+        """At the end of the screw-in: the advance per turn against the lead (and the torque, if it never had a whole window)."""
+        if self._settled is not None and turns - self._settled[1] < self.torque_window_turns:
+            binding = self._binding(turns, math.nan, self._settled[1], final=True)
+            if binding is not None:
+                return binding
         if self._settled is None or turns - self._settled[1] < self.check_turns:
             return None  # too short to tell (the drift and tilt were checked all along)
         if abs(self.advance_ratio - 1.0) > self.advance_tolerance:

@@ -266,14 +266,17 @@ class EngageTurns(Turning):
         done = self.done_turns(ctx)
         # The limit is on the drive torque low-passed over 50 ms at 1 kHz (the force monitor).
         torque = ctx.monitor.peak_torque_nm
-        off_thread = (self._check.update(robot.state().tool, done, ctx.monitor.torque_filt_nm)
+        # The monitor's filtered torque starts at 0 and skips NaN samples: a robot without a drive
+        # torque must read as NaN here, not as a smooth 0 N·m.
+        torque_now = ctx.monitor.torque_filt_nm if math.isfinite(s.spin_torque_nm) else math.nan
+        off_thread = (self._check.update(robot.state().tool, done, torque_now)
                       if not self._ratchet.active else None)
         self.result = {"engaged_turns": done, "peak_torque_nm": torque, "ratchets": self.ratchets,
                        **self._check.outputs()}
         if busy is not None:
             return busy
         if off_thread is not None:
-            return self._fail(ctx, Failure(off_thread, "engagement"))
+            return self._fail(ctx, Failure(off_thread, self._check.limit or "engagement"))
         if torque > self.torque_limit_nm:
             return self._fail(ctx, Failure(
                 f"drive torque {torque:.3f} N·m > torque_limit_nm = {self.torque_limit_nm:g}",
@@ -297,7 +300,7 @@ class EngageTurns(Turning):
             robot.press(self.press_n, 0.0, compliant=self.compliant)
             off_thread = self._check.final(done)
             if off_thread is not None:
-                return self._fail(ctx, Failure(off_thread, "engagement"))
+                return self._fail(ctx, Failure(off_thread, self._check.limit or "engagement"))
             ctx.event("engaged", turns=round(done, 4), **{k: round(v, 4) for k, v in self._check.outputs().items()})
             return Status.SUCCESS
         return Status.RUNNING

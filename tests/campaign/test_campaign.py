@@ -197,6 +197,30 @@ def test_the_report_plots_a_tree_that_never_threads(tmp_path):
     assert (tmp_path / "figures" / "success_vs_offset.png").stat().st_size > 0
 
 
+def test_the_report_sets_the_screw_ins_drive_torque_against_the_truth(tmp_path):
+    from bt_insert.campaign.report import turning_torques, write_report
+    from bt_insert.campaign.results import summarize
+
+    rows = [{"tree": "recover", "trial": i, "status": "SUCCESS", "attempts": 1,
+             "outcome": "threaded" if i < 6 else "cross_threaded", "true_success": i < 6, "false_success": i >= 6,
+             "turning_torque_nm": 0.12 + 0.005 * i, "part_tilt_deg": 0.3 if i < 6 else 1.3} for i in range(9)]
+    rows.append({**rows[0], "trial": 9, "turning_torque_nm": None})  # a screw-in that never made a turn
+    rows.append({**rows[0], "trial": 10, "status": "FAILURE", "outcome": "aborted", "true_success": False,
+                 "turning_torque_nm": 0.17, "failure_reason": "binding: the drive torque averaged 0.170 N·m"})
+    rows.append({**rows[0], "trial": 11, "status": "FAILURE", "outcome": "aborted", "true_success": False,
+                 "turning_torque_nm": 0.13, "failure_reason": "stall: turning at 1°/s"})  # not the bound's
+    torques = turning_torques(rows, ["recover"])
+    assert [p[0] for p in torques["recover"]["not"]] == pytest.approx([0.15, 0.155, 0.16])
+    assert len(torques["recover"]["threaded"]) == 6
+    assert [p[0] for p in torques["recover"]["caught"]] == pytest.approx([0.17])
+    summary = {"name": "t", "spec": "t.yaml", "engine": "local", "workers": 1, "wall_time_s": 1.0,
+               "trials_per_tree": 12, "seed": 0, "trees": summarize(rows, ["recover"])}
+    report = write_report(tmp_path, rows, summary).read_text()
+    assert ("- recover: SUCCESS and threaded 6 (0.120–0.145 N·m), SUCCESS and not threaded 3 (0.150–0.160 N·m), "
+            "failed on the bound 1 (0.170–0.170 N·m).") in report
+    assert (tmp_path / "figures" / "turning_torque.png").stat().st_size > 0
+
+
 def test_the_throughput_benchmark_reports_rates_and_labels_the_cluster_cost_an_estimate(monkeypatch):
     from bt_insert.benchmarks import campaign as bench
 

@@ -3,6 +3,7 @@ in a clear failure — never a crash, never a success the truth does not back.""
 
 from __future__ import annotations
 
+import math
 import pytest
 
 from bt_insert.robot.pose import Pose
@@ -90,8 +91,25 @@ def test_the_screw_in_check_sees_a_part_rubbing_one_side_by_its_drive_torque():
     reason = _screw_in(rubbing, lambda n: 0.16)
     assert reason is not None and reason.startswith("binding: the drive torque averaged 0.160 N·m over the last 1 turn")
     assert "after 1.25 turns" in reason  # one whole turn after the quarter turn's settling
-    # Off (the default), the same torque passes.
+    assert rubbing.limit == "max_turning_torque_nm"
+    # The window slides: a hard stretch after a whole turn of easy turning trips it only once
+    # the last turn's mean passes the bound (0.13 to 1.5 turns, then 0.16: at 1.5 + 0.5 turn).
+    late = _screw_in(EngagementCheck(start, lead_m=0.003629, max_turning_torque_nm=0.145),
+                     lambda n: 0.13 if n < 1.5 else 0.16, turns=3.0, steps=600)
+    assert late is not None and "after 2.0" in late, late
+    # ... and what it reports is the last turn's mean, not the mean since settling (0.146).
+    unbound = EngagementCheck(start, lead_m=0.003629)
+    assert _screw_in(unbound, lambda n: 0.13 if n < 1.5 else 0.16, turns=3.0, steps=600) is None
+    assert unbound.turning_torque_nm == pytest.approx(0.16)
+    # A screw-in shorter than settling and a window is judged at its end on what it made.
+    short = _screw_in(EngagementCheck(start, lead_m=0.003629, max_turning_torque_nm=0.145), lambda n: 0.16, turns=1.0)
+    assert short is not None and short.startswith("binding: the drive torque averaged 0.160 N·m over the last 0.75 turn")
+    # A robot without a drive torque cannot be held to the bound, and says so.
+    blind = _screw_in(EngagementCheck(start, lead_m=0.003629, max_turning_torque_nm=0.145), lambda n: math.nan)
+    assert blind is not None and blind.startswith("binding cannot be checked")
+    # Off (the default), the same torque passes, and so does a robot without one.
     assert _screw_in(EngagementCheck(start, lead_m=0.003629), lambda n: 0.16) is None
+    assert _screw_in(EngagementCheck(start, lead_m=0.003629), lambda n: math.nan) is None
 
 
 def _rig(tmp_path, *sets) -> RunDir:

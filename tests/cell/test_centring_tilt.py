@@ -103,6 +103,7 @@ def test_without_a_tilt_estimate_require_tilt_fails_rather_than_go_on_upright():
     assert centring.failure.limit == "require_tilt", centring.failure
     assert str(centring.failure).startswith("no tilt estimate: "), centring.failure
     assert "socket_axis" not in run.ctx.knowledge  # nothing published for the screw-in to trust
+    assert "offset_x_mm" in centring.result  # the centre it did find is reported all the same
 
 
 def test_tilt_rotation_is_the_least_turn():
