@@ -126,7 +126,7 @@ def _plot_torques(torques, png):
     if not torques:
         return None
     plt = agg_pyplot()
-    fig, axes = plt.subplots(1, len(torques), figsize=(4.2 * len(torques), 3.4), sharey=True, squeeze=False)
+    fig, axes = plt.subplots(1, len(torques), figsize=(4.6 * len(torques), 4.0), sharey=True, squeeze=False)
     for ax, (tree, pts) in zip(axes[0], torques.items()):
         for key, colour, label in (("threaded", "tab:green", "SUCCESS, threaded"),
                                    ("not", "tab:red", "SUCCESS, not threaded")):
@@ -138,8 +138,15 @@ def _plot_torques(torques, png):
         ax.set_title(tree)
         ax.set_xlabel("drive torque, mean over the last turn [N·m]")
         ax.grid(alpha=0.3)
-        ax.legend()
     axes[0][0].set_ylabel("part's tilt off the socket axis [°] (truth)")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    for ax in axes[0][1:]:  # one legend for all, below the plots, covering no point
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            if label not in labels:
+                handles.append(h)
+                labels.append(label)
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.12, 1, 1))
     return save_figure(fig, png, 120)
 
 
