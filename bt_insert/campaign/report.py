@@ -109,6 +109,7 @@ def turning_torques(rows, trees) -> dict[str, dict[str, list[tuple[float, float]
             torque, tilt = r.get("turning_torque_nm"), r.get("part_tilt_deg")
             if r["tree"] != tree or torque is None or not math.isfinite(torque):
                 continue
+            # By the reason, not the limit: trials run before the limit had its own name say "engagement".
             if str(r.get("failure_reason") or "").startswith("binding"):
                 pts["caught"].append((float(torque), math.nan))
             elif r.get("status") == "SUCCESS" and tilt is not None:

@@ -120,8 +120,7 @@ class CenterOnSocket(Skill):
         self._upper: tuple[np.ndarray, float, float] | None = None  # (centre, radius, height) above the tilt round
         self._upper_contacts: list[np.ndarray] = []
         self._descended = False
-        self._tilt_skipped = False
-        self._skip_reason = ""
+        self._skip_reason = ""  # why the deeper round gave no tilt ("" while it may still)
         self._backing_off = False
         self._deep_m = self.tilt_probe_m
         self._go(ctx, self._centre, "lower")
@@ -183,7 +182,7 @@ class CenterOnSocket(Skill):
                 self._contacts, self._k, self._round = [], 0, self._round + 1
                 self._go(ctx, self._centre, "return")
                 return Status.RUNNING
-            if self._k == self.probes and self.tilt_probe_m > 0 and self._upper is None and not self._tilt_skipped:
+            if self._k == self.probes and self.tilt_probe_m > 0 and self._upper is None and not self._skip_reason:
                 # One round more, deeper down the same funnel: the two centres give the axis's tilt.
                 # It starts straight below where the upper round started, not from its centre: a
                 # round started off the axis is biased (≈ 0.3 × the start's offset, along it),
@@ -274,7 +273,7 @@ class CenterOnSocket(Skill):
                       f"{(MIN_TILT_DEPTH_M + TOUCHDOWN_BACKOFF_M) * 1e3:g} mm of room")
             ctx.event("tilt_probe_skipped", k=self._k, depth_mm=round(travel * 1e3, 3), reason=reason)
             self._skip_reason = reason
-            self._contacts, self._upper, self._k, self._tilt_skipped = self._upper_contacts, None, self.probes, True
+            self._contacts, self._upper, self._k = self._upper_contacts, None, self.probes
         self._go(ctx, Pose(self._centre.pos_m.copy(), state.tool.rot.copy()), "lift" if self._upper else "return")
         return Status.RUNNING
 
@@ -286,22 +285,23 @@ class CenterOnSocket(Skill):
             # stopped 1.2 mm short, pressing down) is dropped, one at most.
             contacts = drop_outlier(contacts, OUTLIER_M)
         centre, radius, worst = fit_circle(contacts)
-        gate = MAX_TILT_RESIDUAL_M
-        if self._upper is not None and self._upper[2] - float(np.mean([p[2] for p in contacts])) < SHALLOW_TILT_DEPTH_M:
-            gate = MAX_SHALLOW_TILT_RESIDUAL_M  # a centre's error weighs more on a shallow lean
-        if self._upper is not None and worst > gate:
-            # The deeper contacts are not one circle (the part met the funnel with another part of
-            # its thread at some probes): no tilt from them; the upper round's fit stands.
-            self._skip_reason = f"the deeper round's contacts lie off a circle by {worst * 1e3:.3f} mm"
-            ctx.event("tilt_probe_skipped", residual_mm=round(worst * 1e3, 3), reason=self._skip_reason)
-            contacts, self._upper, self._tilt_skipped = self._upper_contacts, None, True
-            centre, radius, worst = fit_circle(contacts)
+        depth = 0.0
+        if self._upper is not None:
+            depth = self._upper[2] - float(np.mean([p[2] for p in contacts]))
+            # A centre's error weighs more on a shallow lean: a shallow round must fit closer.
+            gate = MAX_SHALLOW_TILT_RESIDUAL_M if depth < SHALLOW_TILT_DEPTH_M else MAX_TILT_RESIDUAL_M
+            if worst > gate:
+                # The deeper contacts are not one circle (the part met the funnel with another part
+                # of its thread at some probes): no tilt from them; the upper round's fit stands.
+                self._skip_reason = f"the deeper round's contacts lie off a circle by {worst * 1e3:.3f} mm"
+                ctx.event("tilt_probe_skipped", residual_mm=round(worst * 1e3, 3), reason=self._skip_reason)
+                contacts, self._upper = self._upper_contacts, None
+                centre, radius, worst = fit_circle(contacts)
         start = self._start_pose
         tilt = np.zeros(2)
         if self._upper is not None:
-            upper, upper_radius, z_upper = self._upper
+            upper, upper_radius, _ = self._upper
             part_r = 0.5 * ctx.robot.thread.major_diameter_m
-            depth = z_upper - float(np.mean([p[2] for p in contacts]))
             centre, tilt = axis_from_levels(upper, upper_radius, depth, centre,
                                             self.flare_rad, part_r if math.isfinite(part_r) else 0.0)
             size = math.atan(float(np.linalg.norm(tilt)))
@@ -327,7 +327,7 @@ class CenterOnSocket(Skill):
             return self._fail(ctx, Failure(f"the socket's axis is {size * 1e3:.2f} mm away "
                                            f"(max_offset_mm = {self.max_offset_m * 1e3:g})", "max_offset_mm",
                                            size * 1e3, self.max_offset_m * 1e3))
-        if self._tilt_skipped and self.require_tilt:  # (the centre found is in the result all the same)
+        if self._skip_reason and self.require_tilt:  # (the centre found is in the result all the same)
             return self._fail(ctx, Failure(
                 f"no tilt estimate: {self._skip_reason} (require_tilt = true: the socket may lean)", "require_tilt"))
         axis = Pose(start.pos_m + offset, tilt_rotation(tilt) @ start.rot)
@@ -380,9 +380,9 @@ def axis_from_levels(upper: np.ndarray, upper_radius_m: float, rise_m: float, lo
 
 # The two rounds at least this far apart, or no tilt: 0.03 mm of error in a centre is a 0.55° error
 # at 2.4 mm and 1.6° at 0.8 mm (axis_from_levels' 1 + tan²α included), so a shallow round must fit
-# its circle closer. Measured on the
-# misalignment campaign's draws that touched down (16 of 100 at 1.2 mm): at 0.8 mm, 10 of 16 gave a
-# tilt, 9 of them 0.03-0.57° off and fitted to 0.006-0.012 mm, the tenth 2.45° off at 0.041 mm.
+# its circle closer. Measured on the misalignment campaign's draws that touched down (16 of 100 at
+# 1.2 mm; CenterOnSocket alone on each draw): at 0.8 mm, 10 of 16 gave a tilt, 9 of them 0.03-0.57°
+# off and fitted to 0.006-0.012 mm, the tenth 2.45° off at 0.041 mm.
 MIN_TILT_DEPTH_M = 0.8e-3
 SHALLOW_TILT_DEPTH_M = 1.2e-3
 MAX_SHALLOW_TILT_RESIDUAL_M = 0.02e-3

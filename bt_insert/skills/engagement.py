@@ -28,7 +28,8 @@ mean drive torque over the last ``torque_window_turns`` (once they have been mad
 settling; a screw-in too short for that is judged at its end on what it made) must stay below
 it. A robot that reports no drive torque (NaN) cannot be held to the bound: the check then
 says so rather than pass. The bound belongs to the thread, press and friction (measured on
-the E27 at 5 N: 0.12-0.136 N·m coaxial, 0.144-0.165 N·m for most parts that ended > 1° off).
+the E27 at 5 N: 0.127-0.135 N·m on 14 coaxial screw-ins, 0.144-0.165 N·m for 10 of 11 parts
+that ended 1-1.85° off with a good socket-axis estimate).
 
 Example:
     >>> from bt_insert.robot.pose import Pose
@@ -107,19 +108,23 @@ class EngagementCheck:
                     "(a thread advances one lead per turn)")
         return None
 
-    def _binding(self, turns: float, torque_nm: float, settled_turns: float, *, final: bool = False) -> str | None:
+    def _binding(self, turns: float, torque_nm: float, settled_turns: float) -> str | None:
+        """Add the torque after *turns* to the window; judge it once a whole window has been made."""
+        if not math.isfinite(torque_nm):
+            if self.max_turning_torque_nm > 0:
+                self.limit = "max_turning_torque_nm"
+                return "binding cannot be checked: the robot reports no drive torque (max_turning_torque_nm set)"
+            return None
         window = self._torques
-        if not final:
-            if not math.isfinite(torque_nm):
-                if self.max_turning_torque_nm > 0:
-                    self.limit = "max_turning_torque_nm"
-                    return "binding cannot be checked: the robot reports no drive torque (max_turning_torque_nm set)"
-                return None
-            window.append((turns, abs(torque_nm)))
-            while window and window[0][0] < turns - self.torque_window_turns:
-                window.popleft()
-            if turns - settled_turns < self.torque_window_turns:
-                return None
+        window.append((turns, abs(torque_nm)))
+        while window[0][0] < turns - self.torque_window_turns:
+            window.popleft()
+        if turns - settled_turns < self.torque_window_turns:
+            return None
+        return self._judge_torque(turns, settled_turns)
+
+    def _judge_torque(self, turns: float, settled_turns: float) -> str | None:
+        window = self._torques
         if not window:
             return None
         self.turning_torque_nm = sum(t for _, t in window) / len(window)
@@ -134,7 +139,7 @@ class EngagementCheck:
     def final(self, turns: float) -> str | None:
         """At the end of the screw-in: the advance per turn against the lead (and the torque, if it never had a whole window)."""
         if self._settled is not None and turns - self._settled[1] < self.torque_window_turns:
-            binding = self._binding(turns, math.nan, self._settled[1], final=True)
+            binding = self._judge_torque(turns, self._settled[1])
             if binding is not None:
                 return binding
         if self._settled is None or turns - self._settled[1] < self.check_turns:
