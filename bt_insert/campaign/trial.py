@@ -24,7 +24,7 @@ COLUMNS = ("trial", "tree", "seed", "status", "exit_code", "outcome", "true_succ
            "cue_time_s", "turns_to_cue", "cue_amplitude_n", "max_abs_force_filt_n", "failure_leaf", "failure_limit",
            "failure_reason", "part_lateral_mm", "part_tilt_deg", "engaged_turns", "advance_ratio", "drift_mm",
            "tilt_deg", "turning_torque_nm", "centre_offset_x_mm", "centre_offset_y_mm", "centre_tilt_x_deg",
-           "centre_tilt_y_deg", "ratchets", "attempts", "sim_time_s", "wall_time_s", "cpu_time_s", "peak_rss_mb")
+           "centre_tilt_y_deg", "centre_facing_deg", "ratchets", "attempts", "sim_time_s", "wall_time_s", "cpu_time_s", "peak_rss_mb")
 #: Columns that depend on the machine, not on the draw (left out when runs are compared).
 TIMING = ("wall_time_s", "cpu_time_s", "peak_rss_mb")
 
@@ -105,6 +105,7 @@ def _row(summary: dict[str, Any], run_dir: Path) -> dict[str, Any]:
         "turning_torque_nm": engage.get("turning_torque_nm"),
         "centre_offset_x_mm": centre.get("offset_x_mm"), "centre_offset_y_mm": centre.get("offset_y_mm"),
         "centre_tilt_x_deg": centre.get("tilt_x_deg"), "centre_tilt_y_deg": centre.get("tilt_y_deg"),
+        "centre_facing_deg": centre.get("facing_deg"),
         "ratchets": (backspin.get("ratchets") or 0) + (engage.get("ratchets") or 0),
         # Touch-downs: 1 for a tree that tries once, more where a retry went round again.
         "attempts": sum(1 for e in finished if e.get("type") == "DescendUntilForce"),

@@ -34,6 +34,15 @@ contacts off their circle by more than 0.05 mm (0.02 mm with the levels less tha
 it gives no tilt (the tool stays upright; with ``require_tilt`` the skill fails) rather than a
 poor one — 0.03 mm of error in a centre is 0.55° of tilt at 2.4 mm, 1.6° at 0.8 mm.
 
+Which side of the part's helix leads the probes decides whether the deeper round works: in the
+misalignment campaign all 11 draws with the bulb turned 38–62° in the gripper gave no tilt or one
+over 3° (and one at 92°; no other draw did), and with the bulb turned half a turn more 4 of 4
+gave one. The robot cannot know the
+part's turn in the gripper, and turning the tool does not change it (the probes turn with the
+tool). With ``retry_facing_deg`` a deeper round that gives no tilt, or a lean over
+``max_tilt_deg``, starts every round again from the start with the tool turned that much further
+in each probe (the probe still moving the same way in the world): another side leads.
+
 Example:
     >>> import numpy as np
     >>> ring = [np.array([0.1 + 0.004 * np.cos(a), -0.2 + 0.004 * np.sin(a), 0.3]) for a in np.linspace(0, 6, 8)]
@@ -76,7 +85,8 @@ class CenterOnSocket(Skill):
     chamfer"), the fitted centre must lie within ``max_offset_mm`` of where the tool started and
     the contacts on a circle within ``max_residual_mm``, the axis within ``max_tilt_deg`` of the
     vertical (with ``tilt_probe_mm``; with ``require_tilt`` too, FAILURE when the deeper round
-    gives no tilt), the force ceiling and the timeout.
+    gives no tilt — with ``retry_facing_deg``, after a second try with another side of the part
+    leading), the force ceiling and the timeout.
     """
 
     requires = frozenset({"move_to", "move_velocity"})
@@ -86,9 +96,10 @@ class CenterOnSocket(Skill):
                  max_residual_mm: float = 0.6, move_speed_mm_s: float = 20.0, settle_s: float = 0.1,
                  force_ceiling_n: float = 40.0, timeout_s: float = 60.0, nominal_target: str = "socket.approach",
                  tilt_probe_mm: float = 0.0, probe_radius_mm: float = 3.9, flare_deg: float = 30.0,
-                 max_tilt_deg: float = 3.0, require_tilt: bool = False):
+                 max_tilt_deg: float = 3.0, require_tilt: bool = False, retry_facing_deg: float = 0.0):
         super().__init__()
         self.require_tilt = require_tilt
+        self.retry_facing_rad = math.radians(retry_facing_deg)
         self.tilt_probe_m = tilt_probe_mm * 1e-3
         self.probe_radius_m = probe_radius_mm * 1e-3
         self.flare_rad = math.radians(flare_deg)
@@ -123,6 +134,8 @@ class CenterOnSocket(Skill):
         self._skip_reason = ""  # why the deeper round gave no tilt ("" while it may still)
         self._backing_off = False
         self._deep_m = self.tilt_probe_m
+        self._facing = 0.0  # the probes' turn beyond their angle: which side of the part's thread leads
+        self._refaced = False
         self._go(ctx, self._centre, "lower")
 
     def _go(self, ctx: SkillContext, pose: Pose, phase: str) -> None:
@@ -131,7 +144,27 @@ class CenterOnSocket(Skill):
 
     def _probe_pose(self, k: int) -> Pose:
         c = self._centre
-        return Pose(c.pos_m.copy(), c.rot @ rotation_about([0.0, 0.0, 1.0], self._angles[k]))
+        return Pose(c.pos_m.copy(), c.rot @ rotation_about([0.0, 0.0, 1.0], self._angles[k] + self._facing))
+
+    def _reface(self, ctx: SkillContext, reason: str) -> bool:
+        """Whether to probe all the rounds again with the part turned ``retry_facing_deg`` further.
+
+        The side of the part's helix that leads each probe decides where it meets the funnel
+        (see the module docstring); with its thread end there, the deeper round lands on the
+        socket's thread or off its circle. The part's turn in the gripper is unknown, so every
+        round is probed once more with another side leading, from the start: the other side meets
+        the funnel at another height, so the upper round's level must be found again too (redoing
+        the tilt rounds alone left too little room below it, measured on 2 of 2 draws).
+        """
+        if not self.retry_facing_rad or self._refaced or self.tilt_probe_m <= 0:
+            return False
+        ctx.event("tilt_probe_refaced", facing_deg=round(math.degrees(self.retry_facing_rad), 1), reason=reason)
+        self._refaced, self._facing = True, self.retry_facing_rad
+        self._centre = self._start_pose
+        self._contacts, self._k, self._round = [], 0, 1
+        self._upper, self._upper_contacts, self._skip_reason = None, [], ""
+        self._deep_m, self._descended = self.tilt_probe_m, False
+        return True
 
     def _arrived(self, ctx: SkillContext) -> bool:
         # Where a probe starts does not enter the fit (the contact points do), so the moves
@@ -219,8 +252,11 @@ class CenterOnSocket(Skill):
             self._from = state.tool.pos_m.copy()
             # Out along the tool's own x: the tool turned by the probe's angle, so the probe's
             # direction turns with it (the same side of the helix faces the funnel every time).
-            robot.move_velocity(np.array([self.probe_speed_m_s, 0.0, 0.0]), np.zeros(3),
-                                stop_force_n=self.contact_n, guard="any")
+            # Refaced, the tool is turned further and the probe keeps its direction in the world.
+            v = self.probe_speed_m_s
+            out = np.array([v, 0.0, 0.0]) if not self._facing else \
+                np.array([v * math.cos(self._facing), -v * math.sin(self._facing), 0.0])
+            robot.move_velocity(out, np.zeros(3), stop_force_n=self.contact_n, guard="any")
             self._phase, self._probe_t0 = "probe", robot.time_s
         return Status.RUNNING
 
@@ -259,6 +295,10 @@ class CenterOnSocket(Skill):
         # is highest depends on which way the part faces: the round goes on (or starts again)
         # that much shallower, or, with too little height left between the rounds, gives no tilt.
         depth = travel - TOUCHDOWN_BACKOFF_M
+        upper_level = self._centre.pos_m.copy()
+        if depth < MIN_TILT_DEPTH_M and self._reface(ctx, f"touched down {travel * 1e3:.2f} mm below the upper round"):
+            self._go(ctx, Pose(upper_level, state.tool.rot.copy()), "lift")  # up first, then turn
+            return Status.RUNNING
         if depth >= MIN_TILT_DEPTH_M:
             ctx.event("tilt_probe_shallower", k=self._k, depth_mm=round(depth * 1e3, 3))
             self._deep_m = depth
@@ -290,6 +330,9 @@ class CenterOnSocket(Skill):
             depth = self._upper[2] - float(np.mean([p[2] for p in contacts]))
             # A centre's error weighs more on a shallow lean: a shallow round must fit closer.
             gate = MAX_SHALLOW_TILT_RESIDUAL_M if depth < SHALLOW_TILT_DEPTH_M else MAX_TILT_RESIDUAL_M
+            if worst > gate and self._reface(ctx, f"the deeper round's contacts lie off a circle by {worst * 1e3:.3f} mm"):
+                self._go(ctx, self._probe_pose(0), "orient")
+                return Status.RUNNING
             if worst > gate:
                 # The deeper contacts are not one circle (the part met the funnel with another part
                 # of its thread at some probes): no tilt from them; the upper round's fit stands.
@@ -305,6 +348,9 @@ class CenterOnSocket(Skill):
             centre, tilt = axis_from_levels(upper, upper_radius, depth, centre,
                                             self.flare_rad, part_r if math.isfinite(part_r) else 0.0)
             size = math.atan(float(np.linalg.norm(tilt)))
+            if size > self.max_tilt_rad and self._reface(ctx, f"a lean of {math.degrees(size):.2f}°"):
+                self._go(ctx, self._probe_pose(0), "orient")
+                return Status.RUNNING
             if size > self.max_tilt_rad:
                 return self._fail(ctx, Failure(f"the socket's axis is tilted {math.degrees(size):.2f}° "
                                                f"(max_tilt_deg = {math.degrees(self.max_tilt_rad):g})", "max_tilt_deg",
@@ -319,6 +365,8 @@ class CenterOnSocket(Skill):
         self.result = {"offset_x_mm": estimate[0] * 1e3, "offset_y_mm": estimate[1] * 1e3,
                        "offset_mm": float(np.linalg.norm(estimate)) * 1e3, "moved_mm": size * 1e3,
                        "radius_mm": radius * 1e3, "residual_mm": worst * 1e3, "probes": len(contacts)}
+        if self.tilt_probe_m > 0:
+            self.result["facing_deg"] = math.degrees(self._facing)
         if worst > self.max_residual_m:
             return self._fail(ctx, Failure(f"the contacts lie off a circle by {worst * 1e3:.2f} mm "
                                            f"(max_residual_mm = {self.max_residual_m * 1e3:g}): not a round mouth",

@@ -106,6 +106,37 @@ def test_without_a_tilt_estimate_require_tilt_fails_rather_than_go_on_upright():
     assert "offset_x_mm" in centring.result  # the centre it did find is reported all the same
 
 
+def test_a_second_try_with_another_side_of_the_thread_leading_gives_the_tilt():
+    """The same draw with ``retry_facing_deg``: the tilt rounds probed again with the bulb turned
+    half a turn in every probe. Which side of its helix leads the probes decides whether the deeper
+    round lands on the thread (in the misalignment campaign all 11 draws with the bulb turned 38–62°
+    in the gripper gave no tilt or one over 3°, and 4 of 4 of them gave one turned 180°)."""
+    from bt_insert.benchmarks.procedures import grasp_bulb, ok
+    from bt_insert.campaign.report import lean_deg
+    from bt_insert.skills import CenterOnSocket, MoveTo
+
+    tilt_deg, tilt_dir_deg = 1.797, 207.96
+    run = make_cell(socket={"offset_mm": [0.2036, -0.1824], "tilt_deg": tilt_deg, "tilt_dir_deg": tilt_dir_deg,
+                            "yaw_deg": 248.60}, bulb={"yaw_deg": 36.81}, seed=1139981505)
+    grasp_bulb(run)
+    ok(run, MoveTo(run.cell.named_targets()["socket.approach"]))
+    events = []
+    record = run.ctx.event
+    run.ctx.event = lambda name, **kw: (events.append((name, kw)), record(name, **kw))[1]
+    centring = CenterOnSocket(probes=6, rounds=2, tilt_probe_mm=2.4, require_tilt=True, retry_facing_deg=180,
+                              timeout_s=150)
+    ok(run, centring)
+    refaced = [kw for name, kw in events if name == "tilt_probe_refaced"]
+    assert len(refaced) == 1 and refaced[0]["facing_deg"] == 180.0, refaced
+    assert centring.result["facing_deg"] == 180.0
+    # The lean found against the drawn one (evaluation only).
+    found = np.array([centring.result["tilt_x_deg"], centring.result["tilt_y_deg"]])
+    true_lean = np.array(lean_deg(tilt_deg, tilt_dir_deg))
+    # measured (-1.05, 1.13) against (-0.84, 1.59): 0.50° off (without the second try, none)
+    assert float(np.linalg.norm(found - true_lean)) < 0.75, (found, true_lean)
+    assert "socket_axis" in run.ctx.knowledge
+
+
 def test_tilt_rotation_is_the_least_turn():
     r = tilt_rotation(np.array([0.03, 0.0]))
     expected = rotation_about([0.0, 1.0, 0.0], math.atan(0.03))
