@@ -11,13 +11,14 @@
 # the last turn for a part rubbing one side of the thread). Without a tilt estimate (the deeper
 # round landed on the thread with less than 0.8 mm of room, or its contacts were off a circle) the
 # attempt fails rather than screw in upright in a socket that may lean — after a second try of
-# all the probe rounds with the bulb turned half a turn in every probe: which side of its thread
-# leads the probes decides whether the deeper round works (the bulb's turn in the gripper is
-# unknown, and an attempt that starts again turns the probes with the tool, so it cannot change
-# that). When any of it fails, the attempt's handler unscrews what was engaged (three back-spin turns under a light press, no cue wanted)
-# and lifts the bulb clear to the approach pose; the retry then starts the next attempt from
-# there, re-centring first. Built from the existing
-# composites only: retry around a cleanup, inside the outer cleanup that always releases.
+# all the probe rounds with each probe moving the other way from the tool, the other side of the
+# bulb's thread leading: which side leads decides whether the deeper round works (the bulb's turn
+# in the gripper is unknown, and an attempt that starts again turns the probes with the tool, so
+# it cannot change that). When any of it fails, the attempt's handler unscrews what was engaged
+# (three back-spin turns under a light press, no cue wanted) and lifts the bulb clear to the
+# approach pose; the retry then starts the next attempt from there, re-centring first. Built from
+# the existing composites only: retry around a cleanup, inside the outer cleanup that always
+# releases.
 #
 #   bt-insert run trees/bulb_insertion_recover.yaml --set world.socket.offset_mm=[0.8,0.4] --set world.socket.tilt_deg=1.5
 
@@ -62,7 +63,13 @@ tree:
                     sequence:
                       name: Screw in
                       children:
-                        - CenterOnSocket: {probes: 6, rounds: 2, tilt_probe_mm: 2.4, require_tilt: true, retry_facing_deg: 180, timeout_s: 150}
+                        - CenterOnSocket:
+                            probes: 6
+                            rounds: 2
+                            tilt_probe_mm: 2.4
+                            require_tilt: true
+                            retry_facing_deg: 180
+                            timeout_s: 150
                         - DescendUntilForce: {force_n: $press_n, speed_mm_s: 5, max_travel_mm: 40}
                         - BackspinUntilCue:
                             press_n: $press_n

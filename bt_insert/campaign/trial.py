@@ -24,7 +24,8 @@ COLUMNS = ("trial", "tree", "seed", "status", "exit_code", "outcome", "true_succ
            "cue_time_s", "turns_to_cue", "cue_amplitude_n", "max_abs_force_filt_n", "failure_leaf", "failure_limit",
            "failure_reason", "part_lateral_mm", "part_tilt_deg", "engaged_turns", "advance_ratio", "drift_mm",
            "tilt_deg", "turning_torque_nm", "centre_offset_x_mm", "centre_offset_y_mm", "centre_tilt_x_deg",
-           "centre_tilt_y_deg", "centre_facing_deg", "ratchets", "attempts", "sim_time_s", "wall_time_s", "cpu_time_s", "peak_rss_mb")
+           "centre_tilt_y_deg", "centre_facing_deg", "ratchets", "attempts", "sim_time_s", "wall_time_s", "cpu_time_s",
+           "peak_rss_mb")
 #: Columns that depend on the machine, not on the draw (left out when runs are compared).
 TIMING = ("wall_time_s", "cpu_time_s", "peak_rss_mb")
 

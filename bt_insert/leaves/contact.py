@@ -80,9 +80,9 @@ class CenterOnSocketLeaf(SkillLeaf, tag="CenterOnSocket"):
         "require_tilt": ParamInfo(bool, "with tilt_probe_mm: fail rather than go on without a tilt estimate "
                                   "(the tool upright in a socket that may lean)"),
         "retry_facing_deg": ParamInfo(float, "with tilt_probe_mm: when the deeper round gives no tilt (or one over "
-                                      "max_tilt_deg), probe both tilt rounds again with the part turned this much "
-                                      "further in each probe, another side of its thread leading (0: no second try)",
-                                      minimum=0, maximum=360),
+                                      "max_tilt_deg), probe every round again, each probe moving this far round from "
+                                      "the tool's x, another side of the part's thread leading (0: no second try)",
+                                      minimum=0, maximum=359),
         "force_ceiling_n": force_ceiling_param(),
         "timeout_s": timeout_param(),
     }
@@ -97,8 +97,8 @@ class CenterOnSocketLeaf(SkillLeaf, tag="CenterOnSocket"):
         "tilt_x_deg": OutputInfo("tilt_x_deg", "with tilt_probe_mm: the socket axis's lean towards world +x"),
         "tilt_y_deg": OutputInfo("tilt_y_deg", "... towards world +y"),
         "tilt_deg": OutputInfo("tilt_deg", "... its tilt from the vertical"),
-        "facing_deg": OutputInfo("facing_deg", "with tilt_probe_mm: the probes' extra turn the tilt came from "
-                                 "(retry_facing_deg after a second try, else 0)"),
+        "facing_deg": OutputInfo("facing_deg", "with tilt_probe_mm: 0, or retry_facing_deg when every round was "
+                                 "probed a second time"),
     }
 
     @classmethod

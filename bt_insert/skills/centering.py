@@ -37,11 +37,11 @@ poor one — 0.03 mm of error in a centre is 0.55° of tilt at 2.4 mm, 1.6° at 
 Which side of the part's helix leads the probes decides whether the deeper round works: in the
 misalignment campaign all 11 draws with the bulb turned 38–62° in the gripper gave no tilt or one
 over 3° (and one at 92°; no other draw did), and with the bulb turned half a turn more 4 of 4
-gave one. The robot cannot know the
-part's turn in the gripper, and turning the tool does not change it (the probes turn with the
-tool). With ``retry_facing_deg`` a deeper round that gives no tilt, or a lean over
-``max_tilt_deg``, starts every round again from the start with the tool turned that much further
-in each probe (the probe still moving the same way in the world): another side leads.
+gave one. The robot cannot know the part's turn in the gripper, and turning the tool does not
+change it (the probes turn with the tool). With ``retry_facing_deg`` a deeper round that gives no
+tilt, or a lean over ``max_tilt_deg``, starts every round again from the start with each probe
+moving that far round from the tool's x (the tool turned as before, so a wrist with a finite
+range copes): another side leads. A lean the second try cannot measure still fails.
 
 Example:
     >>> import numpy as np
@@ -73,13 +73,22 @@ def fit_circle(points: list[np.ndarray]) -> tuple[np.ndarray, float, float]:
     return centre, radius, worst
 
 
+def probe_velocity(speed_m_s: float, facing_rad: float) -> np.ndarray:
+    """A probe's velocity in the tool frame: along its x, or *facing_rad* round from it (the side
+    of the part that then leads is turned by −*facing_rad* about the tool axis)."""
+    if not facing_rad:
+        return np.array([speed_m_s, 0.0, 0.0])
+    return np.array([speed_m_s * math.cos(facing_rad), -speed_m_s * math.sin(facing_rad), 0.0])
+
+
 class CenterOnSocket(Skill):
     """Lower the part to just above the thread, probe the chamfer, move onto the fitted centre.
 
     Result: ``offset_x_mm``, ``offset_y_mm`` — the measured socket axis against the cell model's
     (the named target ``nominal_target``; where the robot has none, the pose the probing started
     from) — and ``moved_mm``, how far the tool moved to reach it; with ``tilt_probe_mm``, also
-    ``tilt_x_deg``, ``tilt_y_deg`` (the axis's lean towards world x, y) and ``tilt_deg``.
+    ``tilt_x_deg``, ``tilt_y_deg`` (the axis's lean towards world x, y) and ``tilt_deg``, and
+    ``facing_deg`` (0, or ``retry_facing_deg`` when every round was probed a second time).
 
     Limits: each probe stops at ``max_probe_mm`` of travel without a contact (FAILURE: "no
     chamfer"), the fitted centre must lie within ``max_offset_mm`` of where the tool started and
@@ -122,7 +131,8 @@ class CenterOnSocket(Skill):
     def _start(self, ctx: SkillContext) -> None:
         ctx.monitor.configure(None, ceiling_n=self.force_ceiling_n)
         top = ctx.robot.state().tool
-        # Symmetric about the start (±157.5° for 8 probes): a wrist with a finite range copes.
+        # Symmetric about the start (±157.5° for 8 probes): a wrist with a finite range copes
+        # (a second try with another side leading changes the probe's direction, not these turns).
         self._angles = [(k - (self.probes - 1) / 2) * 2 * math.pi / self.probes for k in range(self.probes)]
         self._centre = top.translated([0.0, 0.0, self.lower_m], local=True)  # down the tool axis
         self._start_pose = self._centre
@@ -134,8 +144,9 @@ class CenterOnSocket(Skill):
         self._skip_reason = ""  # why the deeper round gave no tilt ("" while it may still)
         self._backing_off = False
         self._deep_m = self.tilt_probe_m
-        self._facing = 0.0  # the probes' turn beyond their angle: which side of the part's thread leads
+        self._facing = 0.0  # the probe's direction in the tool frame: which side of the part's thread leads
         self._refaced = False
+        self._lean_failure: Failure | None = None  # a lean over max_tilt_deg that sent the rounds round again
         self._go(ctx, self._centre, "lower")
 
     def _go(self, ctx: SkillContext, pose: Pose, phase: str) -> None:
@@ -144,12 +155,17 @@ class CenterOnSocket(Skill):
 
     def _probe_pose(self, k: int) -> Pose:
         c = self._centre
-        return Pose(c.pos_m.copy(), c.rot @ rotation_about([0.0, 0.0, 1.0], self._angles[k] + self._facing))
+        return Pose(c.pos_m.copy(), c.rot @ rotation_about([0.0, 0.0, 1.0], self._angles[k]))
 
     def _reface(self, ctx: SkillContext, reason: str) -> bool:
-        """Whether to probe all the rounds again with the part turned ``retry_facing_deg`` further.
+        """Whether to probe all the rounds again with another side of the part leading.
 
-        The side of the part's helix that leads each probe decides where it meets the funnel
+        Called where the deeper round gives no tilt (a touchdown with too little room, contacts
+        off their circle) or a lean over ``max_tilt_deg``; at most once. Each probe then moves
+        ``retry_facing_deg`` round from the tool's x (:func:`probe_velocity`), so the side of the
+        part turned that much the other way leads it.
+
+        Why: the side of the part's helix that leads each probe decides where it meets the funnel
         (see the module docstring); with its thread end there, the deeper round lands on the
         socket's thread or off its circle. The part's turn in the gripper is unknown, so every
         round is probed once more with another side leading, from the start: the other side meets
@@ -252,10 +268,8 @@ class CenterOnSocket(Skill):
             self._from = state.tool.pos_m.copy()
             # Out along the tool's own x: the tool turned by the probe's angle, so the probe's
             # direction turns with it (the same side of the helix faces the funnel every time).
-            # Refaced, the tool is turned further and the probe keeps its direction in the world.
-            v = self.probe_speed_m_s
-            out = np.array([v, 0.0, 0.0]) if not self._facing else \
-                np.array([v * math.cos(self._facing), -v * math.sin(self._facing), 0.0])
+            # Refaced, out along another fixed direction of the tool: another side leads.
+            out = probe_velocity(self.probe_speed_m_s, self._facing)
             robot.move_velocity(out, np.zeros(3), stop_force_n=self.contact_n, guard="any")
             self._phase, self._probe_t0 = "probe", robot.time_s
         return Status.RUNNING
@@ -296,7 +310,8 @@ class CenterOnSocket(Skill):
         # that much shallower, or, with too little height left between the rounds, gives no tilt.
         depth = travel - TOUCHDOWN_BACKOFF_M
         upper_level = self._centre.pos_m.copy()
-        if depth < MIN_TILT_DEPTH_M and self._reface(ctx, f"touched down {travel * 1e3:.2f} mm below the upper round"):
+        touched = f"touched down {travel * 1e3:.2f} mm below the upper round"
+        if depth < MIN_TILT_DEPTH_M and self._reface(ctx, touched):
             self._go(ctx, Pose(upper_level, state.tool.rot.copy()), "lift")  # up first, then turn
             return Status.RUNNING
         if depth >= MIN_TILT_DEPTH_M:
@@ -330,7 +345,8 @@ class CenterOnSocket(Skill):
             depth = self._upper[2] - float(np.mean([p[2] for p in contacts]))
             # A centre's error weighs more on a shallow lean: a shallow round must fit closer.
             gate = MAX_SHALLOW_TILT_RESIDUAL_M if depth < SHALLOW_TILT_DEPTH_M else MAX_TILT_RESIDUAL_M
-            if worst > gate and self._reface(ctx, f"the deeper round's contacts lie off a circle by {worst * 1e3:.3f} mm"):
+            off_circle = f"the deeper round's contacts lie off a circle by {worst * 1e3:.3f} mm"
+            if worst > gate and self._reface(ctx, off_circle):
                 self._go(ctx, self._probe_pose(0), "orient")
                 return Status.RUNNING
             if worst > gate:
@@ -348,13 +364,15 @@ class CenterOnSocket(Skill):
             centre, tilt = axis_from_levels(upper, upper_radius, depth, centre,
                                             self.flare_rad, part_r if math.isfinite(part_r) else 0.0)
             size = math.atan(float(np.linalg.norm(tilt)))
-            if size > self.max_tilt_rad and self._reface(ctx, f"a lean of {math.degrees(size):.2f}°"):
-                self._go(ctx, self._probe_pose(0), "orient")
-                return Status.RUNNING
             if size > self.max_tilt_rad:
-                return self._fail(ctx, Failure(f"the socket's axis is tilted {math.degrees(size):.2f}° "
-                                               f"(max_tilt_deg = {math.degrees(self.max_tilt_rad):g})", "max_tilt_deg",
-                                               math.degrees(size), math.degrees(self.max_tilt_rad)))
+                steep = Failure(f"the socket's axis is tilted {math.degrees(size):.2f}° "
+                                f"(max_tilt_deg = {math.degrees(self.max_tilt_rad):g})", "max_tilt_deg",
+                                math.degrees(size), math.degrees(self.max_tilt_rad))
+                if self._reface(ctx, f"a lean of {math.degrees(size):.2f}°"):
+                    self._lean_failure = steep
+                    self._go(ctx, self._probe_pose(0), "orient")
+                    return Status.RUNNING
+                return self._fail(ctx, steep)
         offset = np.array([centre[0] - start.pos_m[0], centre[1] - start.pos_m[1], 0.0])
         size = float(np.linalg.norm(offset))
         # The estimate is reported against the cell model's socket axis, not against where the
@@ -375,6 +393,12 @@ class CenterOnSocket(Skill):
             return self._fail(ctx, Failure(f"the socket's axis is {size * 1e3:.2f} mm away "
                                            f"(max_offset_mm = {self.max_offset_m * 1e3:g})", "max_offset_mm",
                                            size * 1e3, self.max_offset_m * 1e3))
+        if self._skip_reason and self._lean_failure is not None:
+            # The second try could not measure the lean the first found too steep: that stands
+            # (going on upright would screw into a socket measured leaning).
+            first = self._lean_failure
+            return self._fail(ctx, Failure(f"{first.reason}; a second try gave no tilt: {self._skip_reason}",
+                                           first.limit, first.value, first.bound))
         if self._skip_reason and self.require_tilt:  # (the centre found is in the result all the same)
             return self._fail(ctx, Failure(
                 f"no tilt estimate: {self._skip_reason} (require_tilt = true: the socket may lean)", "require_tilt"))

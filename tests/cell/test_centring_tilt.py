@@ -107,8 +107,8 @@ def test_without_a_tilt_estimate_require_tilt_fails_rather_than_go_on_upright():
 
 
 def test_a_second_try_with_another_side_of_the_thread_leading_gives_the_tilt():
-    """The same draw with ``retry_facing_deg``: the tilt rounds probed again with the bulb turned
-    half a turn in every probe. Which side of its helix leads the probes decides whether the deeper
+    """The same draw with ``retry_facing_deg``: every round probed again with the other side of
+    the bulb's thread leading (each probe moving the other way from the tool). Which side of its helix leads the probes decides whether the deeper
     round lands on the thread (in the misalignment campaign all 11 draws with the bulb turned 38–62°
     in the gripper gave no tilt or one over 3°, and 4 of 4 of them gave one turned 180°)."""
     from bt_insert.benchmarks.procedures import grasp_bulb, ok
@@ -127,14 +127,37 @@ def test_a_second_try_with_another_side_of_the_thread_leading_gives_the_tilt():
                               timeout_s=150)
     ok(run, centring)
     refaced = [kw for name, kw in events if name == "tilt_probe_refaced"]
-    assert len(refaced) == 1 and refaced[0]["facing_deg"] == 180.0, refaced
+    assert len(refaced) == 1, refaced
+    assert refaced[0]["reason"].startswith("the deeper round's contacts lie off a circle"), refaced
+    # Every round again, from the start: 2 regular rounds and the deeper one, twice.
+    probes = [kw for name, kw in events if name == "probe"]
+    assert [kw["round"] for kw in probes] == [r for r in (1, 2, 3) for _ in range(6)] * 2
     assert centring.result["facing_deg"] == 180.0
     # The lean found against the drawn one (evaluation only).
     found = np.array([centring.result["tilt_x_deg"], centring.result["tilt_y_deg"]])
     true_lean = np.array(lean_deg(tilt_deg, tilt_dir_deg))
-    # measured (-1.05, 1.13) against (-0.84, 1.59): 0.50° off (without the second try, none)
+    # measured (-1.09, 1.10) against (-0.84, 1.59): 0.55° off (without the second try, none)
     assert float(np.linalg.norm(found - true_lean)) < 0.75, (found, true_lean)
     assert "socket_axis" in run.ctx.knowledge
+
+
+@pytest.mark.parametrize("facing_deg", [0.0, 90.0, 180.0, 250.0])
+def test_a_refaced_probe_keeps_the_tools_turn_and_leads_with_another_side(facing_deg):
+    """The probe's velocity in the tool frame: with the tool turned by the probe's angle a, the
+    probe moves along a − facing in the world, so the side of the part at −facing (tool frame) leads."""
+    from bt_insert.skills.centering import probe_velocity
+
+    f = math.radians(facing_deg)
+    base = rotation_about([1.0, 0.0, 0.0], math.pi) @ rotation_about([0.0, 0.0, 1.0], 0.4)  # tool down, turned
+    for a in np.radians([-150.0, -30.0, 90.0]):
+        tool = base @ rotation_about([0.0, 0.0, 1.0], a)
+        world = tool @ probe_velocity(0.008, f)
+        np.testing.assert_allclose(world, base @ rotation_about([0.0, 0.0, 1.0], a - f) @ [0.008, 0.0, 0.0],
+                                   atol=1e-15)
+        leading = rotation_about([0.0, 0.0, 1.0], -f) @ [1.0, 0.0, 0.0]  # in the tool frame
+        np.testing.assert_allclose(tool @ leading * 0.008, world, atol=1e-15)
+    if facing_deg == 0.0:
+        assert probe_velocity(0.008, 0.0).tolist() == [0.008, 0.0, 0.0]  # exactly the probe before refacing
 
 
 def test_tilt_rotation_is_the_least_turn():
