@@ -98,9 +98,9 @@ GLOBAL_OPTIONS = {
 # At 5 the clicks are those of 10 (4 of 4, filtered 30.5–32.8 N against 30.2–32.6 N, drops
 # 2.5–3.2 mm) and the bulb insertion ends the same; tests/cell/test_noslip_budget_*.py compare.
 # Tried and left out, for speed: no noslip while the bulb is screwed in (the pass sweeps every
-# thread contact, ≈ 100 once engaged). It halved the nominal episode's physics (216 → 114 µs per
-# simulated ms; a screw-in step ≈ 190 µs instead of 400–590) and the grasp still held (0.18° of
-# twist over the turn, against −0.28°), but it is not the same physics: without the pass the
+# thread contact, ≈ 100 once engaged). In a scratch profile it halved the nominal episode's physics
+# (216 → 114 µs per simulated ms; a screw-in step ≈ 190 µs instead of 400–590) and the grasp still
+# held (0.18° of twist over the turn, against −0.28°), but it is not the same physics: without the pass the
 # thread contacts creep, the tool drifts less, and the bulb tree on a socket 1 mm / 1° off ended
 # SUCCESS with the bulb 2.06 mm off axis where the drift check had caught it at 0.80 mm
 # (tests/campaign/test_outcomes.py::test_a_misplaced_socket_makes_the_bulb_tree_fail_rather_than_lie).

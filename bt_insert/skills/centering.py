@@ -144,8 +144,7 @@ class CenterOnSocket(Skill):
         self._skip_reason = ""  # why the deeper round gave no tilt ("" while it may still)
         self._backing_off = False
         self._deep_m = self.tilt_probe_m
-        self._facing = 0.0  # the probe's direction in the tool frame: which side of the part's thread leads
-        self._refaced = False
+        self._facing = 0.0  # the probe's direction in the tool frame (≠ 0 once refaced): which side leads
         self._lean_failure: Failure | None = None  # a lean over max_tilt_deg that sent the rounds round again
         self._go(ctx, self._centre, "lower")
 
@@ -172,10 +171,10 @@ class CenterOnSocket(Skill):
         the funnel at another height, so the upper round's level must be found again too (redoing
         the tilt rounds alone left too little room below it, measured on 2 of 2 draws).
         """
-        if not self.retry_facing_rad or self._refaced or self.tilt_probe_m <= 0:
+        if not self.retry_facing_rad or self._facing or self.tilt_probe_m <= 0:
             return False
         ctx.event("tilt_probe_refaced", facing_deg=round(math.degrees(self.retry_facing_rad), 1), reason=reason)
-        self._refaced, self._facing = True, self.retry_facing_rad
+        self._facing = self.retry_facing_rad
         self._centre = self._start_pose
         self._contacts, self._k, self._round = [], 0, 1
         self._upper, self._upper_contacts, self._skip_reason = None, [], ""

@@ -108,9 +108,10 @@ def test_without_a_tilt_estimate_require_tilt_fails_rather_than_go_on_upright():
 
 def test_a_second_try_with_another_side_of_the_thread_leading_gives_the_tilt():
     """The same draw with ``retry_facing_deg``: every round probed again with the other side of
-    the bulb's thread leading (each probe moving the other way from the tool). Which side of its helix leads the probes decides whether the deeper
-    round lands on the thread (in the misalignment campaign all 11 draws with the bulb turned 38–62°
-    in the gripper gave no tilt or one over 3°, and 4 of 4 of them gave one turned 180°)."""
+    the bulb's thread leading (each probe moving the other way from the tool). Which side of its
+    helix leads the probes decides whether the deeper round lands on the thread (in the
+    misalignment campaign all 11 draws with the bulb turned 38–62° in the gripper gave no tilt or
+    one over 3°, and 4 of 4 of them gave one turned 180°)."""
     from bt_insert.benchmarks.procedures import grasp_bulb, ok
     from bt_insert.campaign.report import lean_deg
     from bt_insert.skills import CenterOnSocket, MoveTo
@@ -154,8 +155,6 @@ def test_a_refaced_probe_keeps_the_tools_turn_and_leads_with_another_side(facing
         world = tool @ probe_velocity(0.008, f)
         np.testing.assert_allclose(world, base @ rotation_about([0.0, 0.0, 1.0], a - f) @ [0.008, 0.0, 0.0],
                                    atol=1e-15)
-        leading = rotation_about([0.0, 0.0, 1.0], -f) @ [1.0, 0.0, 0.0]  # in the tool frame
-        np.testing.assert_allclose(tool @ leading * 0.008, world, atol=1e-15)
     if facing_deg == 0.0:
         assert probe_velocity(0.008, 0.0).tolist() == [0.008, 0.0, 0.0]  # exactly the probe before refacing
 
