@@ -30,6 +30,12 @@ from .base import SkillContext
 MARGIN_RAD = math.radians(15.0)
 #: After winding, the part comes back down until this force (N): then the skill presses.
 TOUCH_N = 3.0
+#: While it winds, the tool is steered back onto the line it was lifted from at this rate (1/s),
+#: at most this fast (m/s). Leaving the press folds the lateral correction that held the tool on
+#: its line under load into the set-point; off the mate that correction moves the tool instead
+#: (measured on a ±360° wrist: 0.7-0.9 mm per wind, adding up), and the part came down off the axis.
+RETURN_GAIN_1_S = 5.0
+RETURN_SPEED_M_S = 0.004
 
 
 def range_left(ctx: SkillContext, direction: float) -> float:
@@ -69,12 +75,24 @@ class Ratchet:
     def active(self) -> bool:
         return self.phase != "idle"
 
+    def _unwind_twist(self) -> np.ndarray:
+        return np.array([0.0, 0.0, -self.direction * self.unwind_rad_s])
+
     def _begin_unwind(self, ctx: SkillContext, state) -> None:
         """Turn back towards the far end: all the range left the other way, but the margin."""
         self._goal = max(0.0, range_left(ctx, -self.direction) - MARGIN_RAD)
         self._start_theta = state.tool_theta_rad
-        ctx.robot.move_velocity(np.zeros(3), np.array([0.0, 0.0, -self.direction * self.unwind_rad_s]))
+        ctx.robot.move_velocity(np.zeros(3), self._unwind_twist())
         self.phase = "winding" if self.phase == "lifting" else self.phase
+
+    def _back_onto_line(self, state) -> np.ndarray:
+        """Tool-frame velocity across the axis, towards the line the wind started on."""
+        err = self._line_from - state.tool.pos_m
+        err -= float(err @ self._axis) * self._axis
+        v = state.tool.rot.T @ (RETURN_GAIN_1_S * err)
+        v[2] = 0.0
+        speed = float(np.linalg.norm(v))
+        return v if speed <= RETURN_SPEED_M_S else v * (RETURN_SPEED_M_S / speed)
 
     def _unwound(self, ctx: SkillContext, state) -> bool:
         turned = abs(state.tool_theta_rad - self._start_theta)
@@ -88,6 +106,7 @@ class Ratchet:
         self.count += 1
         if wind:
             self._lift_from = robot.state().tool.pos_m.copy()
+            self._line_from = self._lift_from.copy()
             self._axis = robot.state().tool.z_axis
             robot.move_velocity(np.array([0.0, 0.0, -self.lift_speed_m_s]), np.zeros(3))
             self.phase = "lifting"
@@ -105,6 +124,8 @@ class Ratchet:
         if self.phase == "lifting":
             if -float(self._axis @ (state.tool.pos_m - self._lift_from)) >= self.lift_m:
                 self._begin_unwind(ctx, state)
+            else:
+                robot.move_velocity(np.array([0.0, 0.0, -self.lift_speed_m_s]) + self._back_onto_line(state), np.zeros(3))
             return False
         if self.phase == "winding":
             if self._unwound(ctx, state):
@@ -113,12 +134,16 @@ class Ratchet:
                 robot.move_velocity(np.array([0.0, 0.0, self.lift_speed_m_s / 2]), np.zeros(3), stop_force_n=TOUCH_N)
                 self._lift_from = state.tool.pos_m.copy()
                 self.phase = "touching"
+            else:
+                robot.move_velocity(self._back_onto_line(state), self._unwind_twist())
             return False
         if self.phase == "touching":
             down = float(self._axis @ (state.tool.pos_m - self._lift_from))
             if robot.last_sample().mode == "hold" or down > 3 * self.lift_m:
                 self.phase = "idle"
                 return True
+            robot.move_velocity(np.array([0.0, 0.0, self.lift_speed_m_s / 2]) + self._back_onto_line(state), np.zeros(3),
+                                stop_force_n=TOUCH_N)
             return False
         if self.phase == "opening":
             if state.gripper_width_m >= self.open_width_m:

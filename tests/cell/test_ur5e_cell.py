@@ -8,7 +8,9 @@ reads it).
 from __future__ import annotations
 
 import functools
+import math
 
+import numpy as np
 import pytest
 
 from ..cli_runs import ROOT, TREES, RunDir, run_cli
@@ -59,6 +61,13 @@ def test_a_four_turn_backspin_of_the_grasped_bulb_ratchets_and_counts_four_spike
     assert all(sp["amplitude_n"] > 5.0 and sp["drop_mm"] >= 0.7 * 3.629 for sp in data["spikes"])
     # Filtered clicks on this heavier arm stay below the 40 N force ceiling with its damping.
     assert s["max_abs_force_filt_n"] < 40.0
+    # Each wind brings the part back down on the line it was lifted from (without the return it
+    # came down 0.7-0.9 mm further off per wind, and after two the bulb's root rode the mouth).
+    log = run.log
+    spin = np.flatnonzero(log["leaf"] == "BackspinUntilCue")
+    start, end = spin[0], spin[-1]
+    off = math.hypot(log["tool_x"][end] - log["tool_x"][start], log["tool_y"][end] - log["tool_y"][start])
+    assert off < 0.4e-3, off
 
 
 def test_validate_refuses_a_screw_in_longer_than_the_wrist_without_a_gripper(tmp_path):
