@@ -7,8 +7,8 @@ campaign reports, never into a leaf, skill, controller or detector.
 
 ======================  ====================================================================
 ``threaded``            in the thread (its ridge start more than half a pitch below the
-                        socket's mouth), screwed in by lead × engaged turns ±15 % along the
-                        socket's own axis, coaxial within the thread's tolerance (E27:
+                        socket's mouth), screwed in by a lead per turn ±15 % along the socket's
+                        own axis (once the screw-in has made ``SETTLE_TURNS``), coaxial within the thread's tolerance (E27:
                         0.55 mm, 1.01°), released
 ``cross_threaded``      advanced into the socket, but off its axis or tilted beyond the
                         tolerance, or not by one lead per turn (on one side, on a wrong turn)
@@ -45,10 +45,16 @@ OUTCOMES = ("threaded", "cross_threaded", "not_engaged", "aborted", "jammed", "f
             "dropped")
 #: The part must advance within this fraction of lead × turns to count as threaded.
 ADVANCE_TOLERANCE = 0.15
+#: The advance is judged once a screw-in has made this much of a turn: the cue's drop is still
+#: finishing when it starts, slowly enough at its end (a few mm/s, the cap's root rubbing the
+#: socket's crest) to pass for screwing. The robot's own check waits as long
+#: (:class:`~bt_insert.skills.engagement.EngagementCheck`'s ``settle_turns``).
+SETTLE_TURNS = 0.25
 
 
 def classify(truth: dict[str, Any] | None, *, status: str, failure: dict[str, Any] | None, engaged_turns: float,
-             advance_mm: float | None, lead_mm: float, pitch_mm: float | None = None) -> dict[str, Any]:
+             advance_mm: float | None, lead_mm: float, pitch_mm: float | None = None,
+             advance_turns: float | None = None) -> dict[str, Any]:
     """``{outcome, true_success, advance_ratio, reasons}`` from the ground truth and the run's facts.
 
     Args:
@@ -61,11 +67,13 @@ def classify(truth: dict[str, Any] | None, *, status: str, failure: dict[str, An
             :func:`screwed_advance_mm`), ``None`` if it never was.
         lead_mm: The thread's lead.
         pitch_mm: Its pitch (default: the lead, one start).
+        advance_turns: The turns *advance_mm* was measured over (default *engaged_turns*; the
+            runner passes the settled part: :func:`settled_screw_in`).
     """
     if truth is None:
         return {"outcome": None, "true_success": None, "advance_ratio": None, "reasons": []}
     limit = (failure or {}).get("limit") or ""
-    expected = lead_mm * engaged_turns
+    expected = lead_mm * (engaged_turns if advance_turns is None else advance_turns)
     ratio = advance_mm / expected if advance_mm is not None and expected > 0 else math.nan
     pitch = pitch_mm or lead_mm
     top = truth.get("fixed_ridge_top_mm")
@@ -141,4 +149,37 @@ def screwed_advance_mm(t, part_z, mask, *, drop_speed_mm_s: float = 10.0, block_
     return total if blocks >= 2 else None
 
 
-__all__ = ["ADVANCE_TOLERANCE", "OUTCOMES", "classify", "screwed_advance_mm"]
+def settled_screw_in(theta, mask, settle_turns: float = SETTLE_TURNS):
+    """*mask* without each screw-in's first *settle_turns* of the tool's turn, and the turns left.
+
+    *theta* is the tool's angle about its axis (rad, the log's ``tool_theta``), *mask* the
+    samples of the screw-ins (one or more runs of consecutive samples). Returns the settled mask
+    and the turns the tool made over it, summed over the screw-ins.
+
+    Example:
+        >>> import numpy as np
+        >>> theta = np.linspace(0, 2 * np.pi, 101)  # one turn
+        >>> settled, turns = settled_screw_in(theta, np.ones(101, dtype=bool))
+        >>> int(settled.sum()), round(turns, 2)
+        (76, 0.75)
+    """
+    import numpy as np
+
+    theta = np.asarray(theta, dtype=float)
+    mask = np.asarray(mask, dtype=bool)
+    settled = np.zeros_like(mask)
+    turns = 0.0
+    idx = np.flatnonzero(mask)
+    if idx.size == 0:
+        return settled, turns
+    breaks = np.flatnonzero(np.diff(idx) > 1) + 1
+    for run in np.split(idx, breaks):
+        turned = np.abs(theta[run] - theta[run[0]]) / (2 * np.pi)
+        keep = run[turned >= settle_turns]
+        if keep.size:
+            settled[keep] = True
+            turns += float(abs(theta[keep[-1]] - theta[keep[0]]) / (2 * np.pi))
+    return settled, turns
+
+
+__all__ = ["ADVANCE_TOLERANCE", "OUTCOMES", "SETTLE_TURNS", "classify", "screwed_advance_mm", "settled_screw_in"]

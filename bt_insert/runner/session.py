@@ -28,7 +28,7 @@ from ..skills.base import SkillContext
 from ..tree import StatusRecorder, TreeSpec, build_tree
 from .console import Console
 from .run_dir import RunDirectory, default_run_dir
-from .outcome import classify, screwed_advance_mm
+from .outcome import classify, screwed_advance_mm, settled_screw_in
 from .summary import summarize
 
 
@@ -139,10 +139,13 @@ class RunSession:
         context.log("end", status=status)
         self.run_dir.flush(rec)
         empty = np.zeros(0)
-        cols = {name: rec.column(name) if len(rec) else empty for name in ("t", "fz", "fz_filt", "part_z", "leaf")}
+        cols = {name: rec.column(name) if len(rec) else empty
+                for name in ("t", "fz", "fz_filt", "part_z", "tool_theta", "leaf")}
         engage_names = {leaf.name for leaf in self.built.leaves if leaf.TAG == "EngageTurns"}
         engaging = np.array([str(label) in engage_names for label in cols["leaf"]], dtype=bool)
         advance = screwed_advance_mm(cols["t"], cols["part_z"], engaging) if len(rec) else None
+        settled, settled_turns = settled_screw_in(cols["tool_theta"], engaging)
+        settled_advance = screwed_advance_mm(cols["t"], cols["part_z"], settled) if len(rec) else None
         summary = summarize(
             status=status, backend=robot.name, sim_time_s=robot.time_s - self.t0_s,
             wall_time_s=time.monotonic() - self.wall0, events=context.events, t=cols["t"], fz=cols["fz"],
@@ -163,7 +166,7 @@ class RunSession:
         # An outcome is an insertion's: a tree without a screw-in (a back-spin test) has none.
         truth = summary["ground_truth"] if engage_names else None
         outcome = classify(truth, status=status, failure=self.failure, engaged_turns=summary["engaged_turns"],
-                           advance_mm=summary["engage_advance_mm"], lead_mm=robot.thread.lead_m * 1e3,
+                           advance_mm=settled_advance, advance_turns=settled_turns, lead_mm=robot.thread.lead_m * 1e3,
                            pitch_mm=robot.thread.pitch_m * 1e3)
         summary.update(outcome=outcome["outcome"], true_success=outcome["true_success"],
                        outcome_reasons=outcome["reasons"], advance_ratio=outcome["advance_ratio"])

@@ -17,7 +17,8 @@ The numbers come from the two records every run keeps — the 1 kHz rows and the
 * ``engage_advance_mm``: how far the part was screwed along the socket's axis while an
   ``EngageTurns`` ran (simulation only: ``part_z``; thread-start drops left out).
 * ``outcome``, ``true_success``, ``outcome_reasons``: what really happened
-  (:mod:`bt_insert.runner.outcome`, from the ground truth; simulation only).
+  (:mod:`bt_insert.runner.outcome`, from the ground truth; simulation only); ``advance_ratio``
+  the part's advance per turn against the lead once each screw-in has made a quarter turn.
 """
 
 from __future__ import annotations

@@ -11,8 +11,9 @@ moving part, as :mod:`bt_insert.sim.thread` expects):
   ridge spans z ∈ [``SOCKET_RIDGE_Z0_M``, + length]; above the ridge a lead-in chamfer (a
   funnel of inclined capsules, 30° from the axis) guides a slightly offset bulb to the axis.
 * **bulb** — a free body; frame origin at the tip of its cap, z up through the glass; the
-  external ridge starts ``BULB_RIDGE_Z0_M`` above the tip; glass sphere and neck (capsule) are
-  what the gripper pads touch.
+  external ridge starts ``BULB_RIDGE_Z0_M`` above the tip, on a root (``ROOT_CLEARANCE_M``)
+  that keeps the socket's crest out of the cap; glass sphere and neck (capsule) are what the
+  gripper pads touch.
 * **mounted body** — the paper's Sec. 3.1 threaded body on an adapter, welded to the flange.
 """
 
@@ -39,6 +40,15 @@ from .thread import ThreadPair, add_ridges
 SOCKET_RIDGE_Z0_M = 0.004  # socket floor to the start of its ridge
 BULB_RIDGE_Z0_M = 0.003  # bulb tip to the start of its ridge
 BULB_CAP_LENGTH_M = 0.025
+# The cap's root, the body of the cap between its ridge turns: a ring of vertical capsules that
+# stops the mate's crest ROOT_CLEARANCE_M short of it (the thread's radial play; the ridges'
+# axial play is 0.3 mm too). Without it the part had nothing behind its ridge: 1-2 mm off its
+# mate's axis it screwed in on one side, its ridge sliding radially past the socket's, and the
+# cue tree reported 30 of 100 such bulbs threaded (misalignment campaign, 422442a). 48 capsules
+# of 2 mm leave 0.1 mm between them for a crest to feel.
+ROOT_CLEARANCE_M = 0.3e-3
+ROOT_CAPSULES = 48
+ROOT_CAPSULE_RADIUS_M = 0.002
 
 
 @dataclass(frozen=True)
@@ -147,7 +157,37 @@ def add_bulb(parent, pair: ThreadPair, *, pos_m, rot=np.eye(3), geometry: BulbGe
     body.ipos = [0, 0, 0.5 * g.glass_centre_z_m]
     body.inertia = [g.mass_kg * 4e-4, g.mass_kg * 4e-4, g.mass_kg * 2.5e-4]
     add_ridges(body, pair, "moving", pos_m=(0, 0, BULB_RIDGE_Z0_M), friction=friction, rgba=(0.85, 0.8, 0.6, 1))
+    _add_root(body, pair, name, friction=friction)
     return body
+
+
+def _add_root(body, pair: ThreadPair, name: str, *, friction: float | None) -> None:
+    """The moving part's thread root (``ROOT_CLEARANCE_M``) from its ridge's second turn up.
+
+    The first turn is left clear of the mate's crest, as the cap's lead-in: held over the mouth
+    for :class:`~bt_insert.skills.centering.CenterOnSocket`'s deeper probes, that turn is already
+    inside the socket's top turn, and a root there stopped probes 0.3 mm out where the others met
+    the funnel with the ridge (their contacts then lay off one circle; measured on two draws).
+    """
+    if pair.smooth:
+        return
+    fixed, rc = pair.fixed, ROOT_CAPSULE_RADIUS_M
+    if pair.moving.kind == "external":  # inside the mate's crest: the capsules' outer edge on the root
+        ring = (fixed.ridge_radius_mm - fixed.crest_radius_mm) * 1e-3 - ROOT_CLEARANCE_M - rc
+    else:  # a nut-like part: the root is outside the mate's crest
+        ring = (fixed.ridge_radius_mm + fixed.crest_radius_mm) * 1e-3 + ROOT_CLEARANCE_M + rc
+    bottom = BULB_RIDGE_Z0_M + pair.moving.lead_mm * 1e-3
+    top = BULB_RIDGE_Z0_M + (pair.moving.length_mm + pair.moving.crest_radius_mm) * 1e-3
+    contact = pair.contact or THREAD_CONTACT
+    friction = friction if friction is not None else pair.friction
+    contact = contact if friction is None else contact.with_friction(friction)
+    for i in range(ROOT_CAPSULES):
+        phi = 2 * math.pi * i / ROOT_CAPSULES
+        x, y = ring * math.cos(phi), ring * math.sin(phi)
+        g = body.add_geom(name=f"{name}_root_{i}", type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[x, y, bottom, x, y, top],
+                          size=[rc, 0, 0], rgba=[0.7, 0.66, 0.55, 1], contype=BIT_THREAD_MOVING,
+                          conaffinity=BIT_THREAD_FIXED, mass=0.0, group=1)
+        contact.apply(g)
 
 
 def add_bulb_stand(parent, *, pos_m, geometry: BulbGeometry = BulbGeometry(), name: str = "bulb_stand"):

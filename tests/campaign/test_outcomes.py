@@ -45,6 +45,28 @@ def test_the_classifier_names_what_really_happened(kwargs, outcome):
     assert result["true_success"] == (outcome == "threaded" and kwargs.get("status", "SUCCESS") == "SUCCESS")
 
 
+def test_the_advance_is_judged_once_the_cues_drop_has_finished():
+    """After the cue the part's drop ends slowly (a few mm/s, under the 10 mm/s a drop is told
+    by): counted from the screw-in's start it reads as 1.25 × lead; from its first quarter turn
+    on, where the robot's own check judges it, as the lead."""
+    import numpy as np
+
+    from bt_insert.runner.outcome import screwed_advance_mm, settled_screw_in
+
+    t = np.arange(0.0, 6.0, 0.001)  # one turn at 60°/s
+    theta = 2 * np.pi * t / 6.0
+    z = 10.0 - LEAD * theta / (2 * np.pi) - 0.9 * np.minimum(t / 0.3, 1.0)  # mm: the lead, plus a 0.9 mm tail
+    mask = np.ones(t.size, dtype=bool)
+    whole = screwed_advance_mm(t, z * 1e-3, mask)
+    assert _outcome(advance=whole, turns=1.0)["outcome"] == "cross_threaded"  # 1.25 × lead
+    settled, turns = settled_screw_in(theta, mask)
+    assert turns == pytest.approx(0.75, abs=1e-3) and not settled[:1499].any() and settled[1500:].all()
+    advance = screwed_advance_mm(t, z * 1e-3, settled)
+    result = classify(TRUTH, status="SUCCESS", failure=None, engaged_turns=1.0, advance_mm=advance, lead_mm=LEAD,
+                      advance_turns=turns)
+    assert result["outcome"] == "threaded" and result["advance_ratio"] == pytest.approx(1.0, abs=0.01)
+
+
 def test_no_ground_truth_no_outcome():
     assert classify(None, status="SUCCESS", failure=None, engaged_turns=1, advance_mm=3.6, lead_mm=LEAD)["outcome"] is None
 
