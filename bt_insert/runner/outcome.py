@@ -8,8 +8,8 @@ campaign reports, never into a leaf, skill, controller or detector.
 ======================  ====================================================================
 ``threaded``            in the thread (its ridge start more than half a pitch below the
                         socket's mouth), screwed in by a lead per turn ±15 % along the socket's
-                        own axis (once the screw-in has made ``SETTLE_TURNS``), coaxial within the thread's tolerance (E27:
-                        0.55 mm, 1.01°), released
+                        own axis (once the screw-in has made ``SETTLE_TURNS``), coaxial within
+                        the thread's tolerance (E27: 0.55 mm, 1.01°), released
 ``cross_threaded``      advanced into the socket, but off its axis or tilted beyond the
                         tolerance, or not by one lead per turn (on one side, on a wrong turn)
 ``not_engaged``         on or above the socket, never advanced into the thread (the tree

@@ -125,7 +125,8 @@ class Ratchet:
             if -float(self._axis @ (state.tool.pos_m - self._lift_from)) >= self.lift_m:
                 self._begin_unwind(ctx, state)
             else:
-                robot.move_velocity(np.array([0.0, 0.0, -self.lift_speed_m_s]) + self._back_onto_line(state), np.zeros(3))
+                up = np.array([0.0, 0.0, -self.lift_speed_m_s])
+                robot.move_velocity(up + self._back_onto_line(state), np.zeros(3))
             return False
         if self.phase == "winding":
             if self._unwound(ctx, state):
@@ -142,8 +143,8 @@ class Ratchet:
             if robot.last_sample().mode == "hold" or down > 3 * self.lift_m:
                 self.phase = "idle"
                 return True
-            robot.move_velocity(np.array([0.0, 0.0, self.lift_speed_m_s / 2]) + self._back_onto_line(state), np.zeros(3),
-                                stop_force_n=TOUCH_N)
+            down_v = np.array([0.0, 0.0, self.lift_speed_m_s / 2])
+            robot.move_velocity(down_v + self._back_onto_line(state), np.zeros(3), stop_force_n=TOUCH_N)
             return False
         if self.phase == "opening":
             if state.gripper_width_m >= self.open_width_m:
