@@ -35,7 +35,7 @@ from .contact import (
     PAD_CONTACT,
     THREAD_CONTACT,
 )
-from .thread import ThreadPair, add_ridges
+from .thread import ThreadPair, add_ridges, thread_contact
 
 SOCKET_RIDGE_Z0_M = 0.004  # socket floor to the start of its ridge
 BULB_RIDGE_Z0_M = 0.003  # bulb tip to the start of its ridge
@@ -178,9 +178,7 @@ def _add_root(body, pair: ThreadPair, name: str, *, friction: float | None) -> N
         ring = (fixed.ridge_radius_mm + fixed.crest_radius_mm) * 1e-3 + ROOT_CLEARANCE_M + rc
     bottom = BULB_RIDGE_Z0_M + pair.moving.lead_mm * 1e-3
     top = BULB_RIDGE_Z0_M + (pair.moving.length_mm + pair.moving.crest_radius_mm) * 1e-3
-    contact = pair.contact or THREAD_CONTACT
-    friction = friction if friction is not None else pair.friction
-    contact = contact if friction is None else contact.with_friction(friction)
+    contact = thread_contact(pair, friction)
     for i in range(ROOT_CAPSULES):
         phi = 2 * math.pi * i / ROOT_CAPSULES
         x, y = ring * math.cos(phi), ring * math.sin(phi)

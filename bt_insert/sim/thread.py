@@ -49,6 +49,14 @@ def _add_capsule_chain(body, nodes_m: np.ndarray, radius_m: float, *, name: str,
     return geoms
 
 
+def thread_contact(pair: ThreadPair, friction: float | None = None) -> ContactParams:
+    """The contact settings of *pair*'s thread geoms: its own (or :data:`THREAD_CONTACT`), with
+    *friction* (else the pair's) as the sliding friction."""
+    contact = pair.contact or THREAD_CONTACT
+    friction = friction if friction is not None else pair.friction
+    return contact if friction is None else contact.with_friction(friction)
+
+
 def add_ridges(body, pair: ThreadPair, role: Literal["fixed", "moving"], *, pos_m: Any = (0, 0, 0),
                quat_wxyz: Any = (1, 0, 0, 0), friction: float | None = None,
                rgba: tuple[float, ...] = (0.75, 0.7, 0.55, 1.0)) -> list:
@@ -59,9 +67,7 @@ def add_ridges(body, pair: ThreadPair, role: Literal["fixed", "moving"], *, pos_
     body's inertia is set by the caller) and collide only with the mating part's ridge.
     """
     spec = pair.fixed if role == "fixed" else pair.moving
-    contact = pair.contact or THREAD_CONTACT
-    friction = friction if friction is not None else pair.friction
-    contact = contact if friction is None else contact.with_friction(friction)
+    contact = thread_contact(pair, friction)
     bits = (BIT_THREAD_FIXED, BIT_THREAD_MOVING) if role == "fixed" else (BIT_THREAD_MOVING, BIT_THREAD_FIXED)
     origin, rot = _frame_transform(pos_m, quat_wxyz)
     rho = spec.crest_radius_mm * 1e-3
@@ -109,4 +115,4 @@ def add_ridges(body, pair: ThreadPair, role: Literal["fixed", "moving"], *, pos_
     return geoms
 
 
-__all__ = ["PRESETS", "Hand", "Kind", "ThreadPair", "ThreadSpec", "add_ridges", "describe", "thread_preset"]
+__all__ = ["PRESETS", "Hand", "Kind", "ThreadPair", "ThreadSpec", "add_ridges", "describe", "thread_contact", "thread_preset"]
