@@ -30,19 +30,20 @@
       <MoveTo target="socket.approach"/>
       <!-- bt_insert's "finally": the second child (release, retract) runs whatever the first did -->
       <cleanup name="Screw in then let go" on_success="true">
-        <SubTree ID="ScrewIn" press_n="{press_n}" range_n="{range_n}" spin_deg_s="{spin_deg_s}"/>
+        <SubTree ID="ScrewIn" press_n="{press_n}" range_n="{range_n}" spin_deg_s="{spin_deg_s}"
+                 engage_turns="{engage_turns}"/>
         <Release retract_mm="60"/>
       </cleanup>
     </Sequence>
   </BehaviorTree>
 
-  <!-- Find the thread start by touch (press, back-spin until the cue), then screw in one turn. -->
+  <!-- Find the thread start by touch (press, back-spin until the cue), then screw in. -->
   <BehaviorTree ID="ScrewIn">
     <Sequence name="Screw in">
       <DescendUntilForce force_n="{press_n}" speed_mm_s="5" max_travel_mm="40"/>
       <BackspinUntilCue press_n="{press_n}" speed_deg_s="{spin_deg_s}" cutoff_hz="10" range_n="{range_n}"
                         window_ms="100" max_turns="2"/>
-      <EngageTurns turns="1" speed_deg_s="{spin_deg_s}"/>
+      <EngageTurns turns="{engage_turns}" speed_deg_s="{spin_deg_s}"/>
     </Sequence>
   </BehaviorTree>
 
@@ -51,11 +52,13 @@
       <input_port name="press_n" type="int" default="10">contact threshold and back-spin press (N)</input_port>
       <input_port name="range_n" type="int" default="5">cue threshold (N)</input_port>
       <input_port name="spin_deg_s" type="int" default="60">back-spin and screw-in speed (deg/s)</input_port>
+      <input_port name="engage_turns" type="int" default="2">forward turns to screw in</input_port>
     </SubTree>
     <SubTree ID="ScrewIn">
       <input_port name="press_n" type="int" default="10"/>
       <input_port name="range_n" type="int" default="5"/>
       <input_port name="spin_deg_s" type="int" default="60"/>
+      <input_port name="engage_turns" type="int" default="2"/>
     </SubTree>
   </TreeNodesModel>
 </root>

@@ -2,7 +2,7 @@
 # The naive baseline: screw the bulb straight in, no back-spin, no cue (compare with
 # trees/bulb_insertion.yaml on the same draws: campaigns/robustness.yaml).
 #
-# The same grasp, approach and contact as the cue tree; then one forward turn from wherever the
+# The same grasp, approach and contact as the cue tree; then two forward turns from wherever the
 # thread start happens to be, and release. The screw-in still checks what the robot can tell
 # (advance per turn, drift, tilt) and fails rather than report a crooked bulb.
 #
@@ -13,6 +13,8 @@ name: bulb_insertion_blind
 params:
   press_n: 10        # contact threshold and back-spin press (N)
   spin_deg_s: 60     # back-spin and screw-in speed (°/s)
+  engage_turns: 2    # forward turns to screw in (the paper's one turn leaves this model's bulb on the
+                     # cap's lead-in, which has no root behind it, free to sit on one side)
 
 world:
   robot: gen3              # robots/gen3; or drill (the rig)
@@ -40,6 +42,6 @@ tree:
               name: Screw in blind
               children:
                 - DescendUntilForce: {force_n: $press_n, speed_mm_s: 5, max_travel_mm: 40}
-                - EngageTurns: {turns: 1, speed_deg_s: $spin_deg_s}
+                - EngageTurns: {turns: $engage_turns, speed_deg_s: $spin_deg_s}
           handler:
             Release: {retract_mm: 60}

@@ -21,6 +21,8 @@ params:
   press_n: 10        # contact threshold and back-spin press (N)
   range_n: 5         # cue threshold (N)
   spin_deg_s: 60     # back-spin and screw-in speed (°/s)
+  engage_turns: 2    # forward turns to screw in (the paper's one turn leaves this model's bulb on the
+                     # cap's lead-in, which has no root behind it, free to sit on one side)
 
 world:
   robot: gen3              # robots/gen3; or drill (the rig)
@@ -56,6 +58,6 @@ tree:
                     range_n: $range_n
                     window_ms: 100
                     max_turns: 2
-                - EngageTurns: {turns: 1, speed_deg_s: $spin_deg_s}
+                - EngageTurns: {turns: $engage_turns, speed_deg_s: $spin_deg_s}
           handler:
             Release: {retract_mm: 60}

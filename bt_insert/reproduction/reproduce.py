@@ -43,18 +43,20 @@ class Experiment:
     tree: str
     section: str
     arm: bool  # a robot experiment: it must run on an arm
+    sets: tuple[str, ...] = ()  # the paper's protocol where the shipped tree's defaults differ
 
 
 EXPERIMENTS = (
     Experiment("human_demo_m50x3", "trees/human_demo_m50x3.yaml", "Sec. 2, Fig. 3 (internal M50×3 base)", False),
     Experiment("human_demo_m55x4", "trees/human_demo_m55x4.yaml", "Sec. 2, Fig. 4 (external M55×4 base)", False),
     Experiment("backspin_test", "trees/backspin_test.yaml", "Sec. 3.1, Fig. 7", True),
-    Experiment("bulb_insertion", "trees/bulb_insertion.yaml", "Sec. 3.2, Fig. 10", True),
+    # The paper engages one full turn; the shipped tree makes two (its params say why).
+    Experiment("bulb_insertion", "trees/bulb_insertion.yaml", "Sec. 3.2, Fig. 10", True, ("params.engage_turns=1",)),
 )
 
 
 def _run(exp: Experiment, root: Path | None, out_dir: Path, say: Callable[[str], None]) -> tuple[Path, dict]:
-    spec = load_tree(str(tree_path(root, exp.tree.removeprefix("trees/"))))
+    spec = load_tree(str(tree_path(root, exp.tree.removeprefix("trees/"))), sets=exp.sets)
     out = out_dir / "runs" / exp.key
     t0 = time.monotonic()
     result = run_tree(spec, RunOptions(out=str(out), quiet=True), Console(io.StringIO(), quiet=True))
@@ -163,7 +165,8 @@ def results_markdown(r: dict[str, Any]) -> str:
     s = r["bulb_insertion"]
     lines += ["## Robot bulb insertion (Sec. 3.2, Fig. 10)", "",
               "Grasp through the orientation-locking adapter, approach, contact at |Fz| ≥ 10 N, back-spin",
-              "until the cue, engage one turn, release.", "",
+              "until the cue, engage one turn (the paper's; `params.engage_turns=1`, the shipped tree makes",
+              "two), release.", "",
               "| quantity | paper | ours |", "|---|---|---|",
               f"| outcome | bulb inserted | {s.get('exit_status')}, bulb in socket: {s.get('bulb_in_socket')} |",
               f"| contact, \\|Fz\\| at the descent stop | 10 N | {_fmt(abs(s.get('contact_fz_n') or math.nan), 'N')} |",

@@ -34,7 +34,7 @@ def test_the_bulb_insertion_tree_inserts_with_the_ur5e_unchanged():
     s = run.summary
     assert run.code == 0 and s["status"] == "SUCCESS", s["failure"]
     assert s["backend"] == "mujoco-ur5e" and s["robot"] == "ur5e"
-    assert s["cue_time_s"] is not None and s["engaged_turns"] == pytest.approx(1.0, abs=0.02)
+    assert s["cue_time_s"] is not None and s["engaged_turns"] == pytest.approx(2.0, abs=0.02)
     truth = s["ground_truth"]
     print("ur5e insertion:", truth, "max filtered |Fz|", s["max_abs_force_filt_n"])
     assert truth["part_in_socket"]
