@@ -22,5 +22,5 @@ def test_the_bulb_insertion_sensed_at_the_wrist_ends_threaded(tmp_path, tree, se
     s = result.summary
     assert s["status"] == "SUCCESS", s.get("failure")
     assert s["outcome"] == "threaded" and s["true_success"], s["outcome_reasons"]
-    # measured: 0.195 mm / 0.33° (the wrist tree), 0.19 mm / 0.30° (the main tree), the base sensor 0.14 mm / 0.21°
+    # measured at 5890cc1 (two turns): 0.15 mm / 0.23° (the wrist tree), the base sensor 0.14 mm / 0.22°
     assert s["ground_truth"]["part_lateral_mm"] <= s["ground_truth"]["lateral_tolerance_mm"]
