@@ -115,4 +115,5 @@ def add_ridges(body, pair: ThreadPair, role: Literal["fixed", "moving"], *, pos_
     return geoms
 
 
-__all__ = ["PRESETS", "Hand", "Kind", "ThreadPair", "ThreadSpec", "add_ridges", "describe", "thread_contact", "thread_preset"]
+__all__ = ["PRESETS", "Hand", "Kind", "ThreadPair", "ThreadSpec", "add_ridges", "describe", "thread_contact",
+           "thread_preset"]
