@@ -283,6 +283,18 @@ def write_report(out: Path, rows: list[dict[str, Any]], summary: dict[str, Any])
                   "|---|" + "---|" * len(outcomes)]
         lines += [f"| {st} | " + " | ".join(str(counts.get((st, o), 0)) for o in outcomes) + " |" for st in statuses]
         lines.append("")
+    pairs = {k: v for k, v in (summary.get("paired") or {}).items() if v["failed"]["trials"]}
+    if pairs:
+        lines += ["## Paired: one tree's failures, another's outcome", "",
+                  "The trees ran the same draws. For the trials the first tree did not report SUCCESS on (and "
+                  "for its bad starts among them, which it caught), how many the second tree truly threaded.", "",
+                  "| failed in | threaded by | failures | of them threaded | bad starts caught | of them threaded |",
+                  "|---|---|---|---|---|---|"]
+        for key, p in pairs.items():
+            a, b = key.split("->")
+            lines.append(f"| {a} | {b} | {p['failed']['trials']} | {p['failed']['threaded']} | "
+                         f"{p['caught_bad_starts']['trials']} | {p['caught_bad_starts']['threaded']} |")
+        lines.append("")
     lines += ["## Failure modes", "", "| tree | leaf | limit | trials | e.g. |", "|---|---|---|---|---|"]
     for tree in trees:
         modes = Counter((r.get("failure_leaf"), r.get("failure_limit")) for r in rows

@@ -9,7 +9,8 @@ The summary gives, per tree, the true-success rate with its Wilson 95 % interval
 
 the false successes (status SUCCESS, outcome not ``threaded``), the defects (exit 3), the
 count of each outcome, and the verdicts against the truth: bad starts caught, false alarms
-(a threaded part given up on), trials retried and recovered.
+(a threaded part given up on), trials retried and recovered; and, paired (every tree runs the
+same draws), what each tree achieved on the trials another one failed (:func:`paired`).
 
 Example:
     >>> lo, hi = wilson_interval(95, 100)
@@ -110,11 +111,43 @@ def _honesty(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "retried": len(retried), "recovered": sum(1 for r in retried if r.get("true_success"))}
 
 
+def paired(rows: list[dict[str, Any]], trees: list[str]) -> dict[str, Any]:
+    """Every tree's failures against every other tree's outcome on the same trials (same draws).
+
+    For trees *a* and *b* (key ``"a->b"``), over the trials both ran: how many *a* did not
+    report SUCCESS on, and how many of those *b* truly threaded; the same for *a*'s bad starts
+    that it caught (a crooked start detected) — what a recovering tree brings back of the cases
+    a plain one detects.
+
+    Example:
+        >>> rows = [{"tree": "cue", "trial": 0, "status": "FAILURE", "outcome": "cross_threaded"},
+        ...         {"tree": "recover", "trial": 0, "status": "SUCCESS", "outcome": "threaded", "true_success": True}]
+        >>> paired(rows, ["cue", "recover"])["cue->recover"]["caught_bad_starts"]
+        {'trials': 1, 'threaded': 1}
+    """
+    by_tree = {t: {r["trial"]: r for r in rows if r["tree"] == t} for t in trees}
+    out: dict[str, Any] = {}
+    for a in trees:
+        for b in trees:
+            if a == b:
+                continue
+            both = sorted(set(by_tree[a]) & set(by_tree[b]))
+            failed = [i for i in both if by_tree[a][i].get("status") != "SUCCESS"]
+            caught = [i for i in failed if by_tree[a][i].get("outcome") in BAD_STARTS]
+            threaded = [i for i in both if by_tree[b][i].get("true_success")]
+            out[f"{a}->{b}"] = {
+                "trials": len(both),
+                "failed": {"trials": len(failed), "threaded": len(set(failed) & set(threaded))},
+                "caught_bad_starts": {"trials": len(caught), "threaded": len(set(caught) & set(threaded))},
+            }
+    return out
+
+
 def write_summary(path: Path, per_tree: dict[str, Any], meta: dict[str, Any]) -> dict[str, Any]:
     summary = {**meta, "trees": per_tree}
     path.write_text(json.dumps(summary, indent=2))
     return summary
 
 
-__all__ = ["comparable", "ordered_columns", "read_parquet", "summarize", "wilson_interval", "write_parquet",
+__all__ = ["comparable", "ordered_columns", "paired", "read_parquet", "summarize", "wilson_interval", "write_parquet",
            "write_summary"]

@@ -22,7 +22,7 @@ from typing import Any, TextIO
 from ..provenance import provenance
 from .engines import run_engine
 from .report import write_report
-from .results import summarize, write_parquet, write_summary
+from .results import paired, summarize, write_parquet, write_summary
 from .spec import CampaignSpec, load_campaign
 from .trial import trial_dir
 
@@ -104,7 +104,8 @@ def run_campaign(spec_path: str | Path, out: str | Path, *, workers: int | None 
             "trial_wall_time_s": round(sum(r.get("wall_time_s") or 0.0 for r in rows), 1),
             "cpu_time_s": round(sum(r.get("cpu_time_s") or 0.0 for r in rows), 1),
             "cpu_timed_runs": sum(1 for r in rows if r.get("cpu_time_s") is not None),  # older rows lack it
-            "peak_rss_mb": max((r.get("peak_rss_mb") or 0.0 for r in rows), default=0.0), **provenance()}
+            "peak_rss_mb": max((r.get("peak_rss_mb") or 0.0 for r in rows), default=0.0), **provenance(),
+            "paired": paired(rows, list(spec.trees))}
     summary = write_summary(out / "summary.json", summarize(rows, list(spec.trees)), meta)
     write_report(out, rows, summary)
     return summary

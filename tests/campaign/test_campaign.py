@@ -236,3 +236,31 @@ def test_the_throughput_benchmark_reports_rates_and_labels_the_cluster_cost_an_e
     assert "estimate" in est["label"] and est["cpu_core_hours"] == 25.0  # 10 000 × 9 s
     assert est["clusters"][0] == {"nodes": 1, "cores": 16, "wall_h": round(25.0 / 16, 2), "memory_per_node_gb": 10.9}
     assert "speed-up 2.0× on 2 workers" in bench.report(out)
+
+
+def test_the_summary_pairs_one_trees_caught_bad_starts_with_anothers_outcome(tmp_path):
+    from bt_insert.campaign.report import write_report
+    from bt_insert.campaign.results import paired, summarize
+
+    def row(tree, trial, status, outcome):
+        return {"tree": tree, "trial": trial, "status": status, "outcome": outcome, "attempts": 1,
+                "true_success": status == "SUCCESS" and outcome == "threaded",
+                "false_success": status == "SUCCESS" and outcome != "threaded"}
+
+    cue = [row("cue", 0, "FAILURE", "cross_threaded"), row("cue", 1, "FAILURE", "jammed"),
+           row("cue", 2, "FAILURE", "threaded"), row("cue", 3, "SUCCESS", "threaded"),
+           row("cue", 4, "SUCCESS", "cross_threaded"), row("cue", 5, "FAILURE", "cross_threaded")]
+    recover = [row("recover", 0, "SUCCESS", "threaded"), row("recover", 1, "FAILURE", "aborted"),
+               row("recover", 2, "SUCCESS", "threaded"), row("recover", 3, "SUCCESS", "threaded"),
+               row("recover", 4, "SUCCESS", "threaded")]  # trial 5 not run: not paired
+    p = paired(cue + recover, ["cue", "recover"])
+    assert p["cue->recover"]["trials"] == 5
+    assert p["cue->recover"]["failed"] == {"trials": 3, "threaded": 2}  # trials 0, 1, 2
+    assert p["cue->recover"]["caught_bad_starts"] == {"trials": 2, "threaded": 1}  # 0 and 1; 4 was not caught
+    assert p["recover->cue"]["failed"] == {"trials": 1, "threaded": 0}
+    rows = cue + recover
+    summary = {"name": "x", "spec": "x.yaml", "engine": "local", "workers": 1, "wall_time_s": 1.0,
+               "trials_per_tree": 6, "seed": 0, "trees": summarize(rows, ["cue", "recover"]), "paired": p}
+    report = write_report(tmp_path, rows, summary).read_text()
+    assert "| cue | recover | 3 | 2 | 2 | 1 |" in report
+    assert "| recover | cue | 1 | 0 | 0 | 0 |" in report
