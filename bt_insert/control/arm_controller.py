@@ -143,6 +143,7 @@ class ArmController:
         self.press_n = 0.0
         self.spin_cmd_rad_s = 0.0
         self.compliant = False
+        self._back_off: tuple[float, float] | None = None  # a fault's withdrawal, pending the spin's stop
         self._q_ref = q.copy()
         self._dq_ik = self._zero.copy()
         self._dq_ref: np.ndarray = self._zero.copy()
@@ -160,12 +161,26 @@ class ArmController:
 
     # -------------------------------------------------------------- commands
     def hold(self) -> None:
+        self._back_off = None
         self._leave_press()
         self.mode = "hold"
         self.press_n = self.spin_cmd_rad_s = 0.0
         self._twist[:] = 0.0
         self._linear_now[:] = 0.0  # stops are immediate (a guard's stop must not coast)
         self._target = None
+
+    def back_off(self, distance_m: float, speed_m_s: float) -> None:
+        """Release the press and withdraw the tool *distance_m* along its approach axis.
+
+        A robot fault's protective motion: force feedback is gone, so nothing may push any more.
+        The arm holds (a spin ramps down at its slew limit, as in :meth:`hold`); once the spin
+        has stopped, the tool moves at *speed_m_s* to a pose *distance_m* behind where it
+        measurably is (−z of the tool), keeping its orientation. The desired pose starts from the
+        press's (past the contact by the servos' deflection), so the preload is released first
+        and the withdrawal comes after it.
+        """
+        self.hold()
+        self._back_off = (float(distance_m), float(speed_m_s))
 
     def move_to(self, target: Pose, max_speed_m_s: float, max_ang_speed_rad_s: float) -> None:
         self._leave_press()
@@ -220,11 +235,17 @@ class ArmController:
                 the tool frame about its origin — or a function of the measured tool pose that
                 returns it (a sensor under the part needs the tool's pose to be expressed in
                 its frame; it is only called while pressing, when it is needed). Zeros when
-                unknown: the backend holds on a sensor fault.
+                unknown: the backend backs off and holds on a sensor fault.
             timer: Optional section timer (:class:`SectionTimer`) for benchmarks.
         """
         q = np.asarray(q, dtype=float)
         dt = self.dt_s
+        if self._back_off is not None and self.spin_now_rad_s == 0.0:
+            distance, speed = self._back_off
+            tool = self.arm.tool_pose(q)
+            target = Pose(tool.pos_m - distance * tool.rot[:, 2], self.desired.rot.copy())
+            self._back_off = None
+            self.move_to(target, speed, math.radians(5.0))
         before = self.desired
         # A stepped spin command would ask the wrist for an impulsive torque: slew it instead.
         slew = self.params.spin_accel_limit_rad_s2 * dt

@@ -40,6 +40,13 @@ class ControlParams:
     # its inertia term catches up. It changes how a part arrives over the socket, so it is not
     # switched on where it is not needed.
     move_accel_limit_m_s2: float | None = None
+    # On a robot fault (a force sample lost or NaN) the arm backs off: the press's preload goes
+    # (the servos hold where the arm is, not the pose pushed past the contact), then the tool
+    # withdraws this far along its approach axis, slowly, by position alone (no force to trust).
+    # Small: a threaded part still in the fingers resists it, and the servos' stiffness turns
+    # the withdrawal into a pull on the thread (0: release the preload only).
+    fault_backoff_mm: float = 1.0
+    fault_backoff_speed_mm_s: float = 5.0
 
     def admittance(self) -> AdmittanceParams:
         """The admittance parameters these control parameters set."""

@@ -9,6 +9,8 @@ Per cycle (default 100 Hz of simulated time)::
 The run ends when the root succeeds or fails. Ctrl-C (SIGINT) halts the tree — every running
 leaf stops its motion, cleanups finish their handlers — then the robot holds for
 ``hold_after_interrupt_s`` (0.5 s) of simulated time, still logged, and the run exits 130. A
+run that fails on a robot fault (a lost or NaN force sample) runs on for ``back_off_after_fault_s``
+(1 s), logged, while the robot backs off by itself (its press released, the tool withdrawn). A
 second Ctrl-C abandons running cleanups; a third raises ``KeyboardInterrupt``. Whatever
 happens, ``summary.json`` is written and every observer closed (``try/finally``).
 
@@ -46,6 +48,9 @@ class RunOptions:
     viewer: bool = False
     flush_period_s: float = 0.1
     hold_after_interrupt_s: float = 0.5
+    #: A robot fault ends the run with the robot backing off (its own protective motion: the
+    #: press released, the tool withdrawn); the run goes on this long, logged, to let it finish.
+    back_off_after_fault_s: float = 1.0
     max_time_s: float = 3600.0
     #: Record an mp4 of the run here (``--video``); ``None``: render nothing.
     video: str | None = None
@@ -123,6 +128,7 @@ class TreeRunner(RunSession):
                 return "SUCCESS"
             if root.status == Status.FAILURE:
                 self.failure = failure_origin(root) or {"leaf": None, "reason": "failed", "limit": ""}
+                self._let_back_off()
                 return "FAILURE"
             if options.stop_when is not None and options.stop_when(self):
                 self.built.context.log("stopped", running=self.built.context.active_label)
@@ -154,6 +160,18 @@ class TreeRunner(RunSession):
             self.advance()
             self.observe()
         return "interrupted"
+
+    def _let_back_off(self) -> None:
+        """After a robot fault, run on while the robot backs off (logged), so the log shows it."""
+        fault = self.robot.state().fault
+        if fault is None:
+            return
+        duration_s = self.options.back_off_after_fault_s
+        self.built.context.log("back_off", duration_s=duration_s, fault=fault)
+        t_end = self.robot.time_s + duration_s
+        while self.robot.time_s < t_end - 1e-9:
+            self.advance()
+            self.observe()
 
     def observe(self) -> None:
         """Run the per-tick observers outside a tick (a hold, a cleanup finishing after a halt)."""

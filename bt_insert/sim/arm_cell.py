@@ -74,6 +74,7 @@ class ArmCell(MujocoBackend):
         self._kv = -m.actuator_biasprm[self._act, 2].copy()
         arm_spec, _ = build_cell_spec(world, description, parts=False)
         arm_mj = arm_spec.compile()
+        self._backing_off = False  # set by the first fault (the back-off runs once)
         self.controller = ArmController(arm_mj, description, self.params, tool_frame="tool",
                                         rate_hz=world.sensor.rate_hz)
         self.arm = self.controller.arm
@@ -165,7 +166,8 @@ class ArmCell(MujocoBackend):
         return dict(self._targets)
 
     def hold(self) -> None:
-        self.controller.hold()
+        if self.fault is None:  # a faulted arm's back-off owns it: a leaf stopping must not cancel it
+            self.controller.hold()
         super().hold()
 
     @refused_when_faulted
@@ -277,7 +279,10 @@ class ArmCell(MujocoBackend):
 
     def _on_fault(self) -> None:
         super()._on_fault()
-        self.controller.hold()
+        # Every bad sample trips again (a dropout burst is many): the back-off starts once.
+        if not self._backing_off:
+            self._backing_off = True
+            self.controller.back_off(self.params.fault_backoff_mm * 1e-3, self.params.fault_backoff_speed_mm_s * 1e-3)
 
 
 __all__ = ["ArmCell"]

@@ -43,7 +43,7 @@ if TYPE_CHECKING:  # the controller (Pinocchio, mink) loads only with the arm ce
 
 
 def refused_when_faulted(command):
-    """Decorator for a backend command: a faulted robot holds, and refuses every command."""
+    """Decorator for a backend command: a faulted robot refuses every command (it holds, or backs off)."""
 
     @functools.wraps(command)
     def guarded(self, *args, **kwargs):

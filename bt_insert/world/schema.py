@@ -40,7 +40,8 @@ class SensorSpec:
     NaN readings — from ``dropout_at_s`` on (a lost sensor), in ``dropouts_s`` bursts
     ``[[start_s, duration_s], ...]``, and single samples at ``nan_rate_hz`` (seeded); and
     saturation of the force channels at ±``range_n`` (0: none). A NaN trips the backend's
-    fault path: the robot holds and the running leaf fails (``robot fault: ...``).
+    fault path: the running leaf fails (``robot fault: ...``) and the robot stops; an arm backs
+    off (``control.fault_backoff_mm``) and holds.
 
     ``location`` is where the wrench is sensed (``docs/sensing.md``): ``base``, an F/T sensor
     under the fixed part (the paper); ``wrist``, one between the flange and the tool, its

@@ -97,7 +97,9 @@ def test_aligned_socket_inserts_and_a_one_mm_one_degree_socket_never_succeeds_of
         assert any(word in reason for word in ("off axis", "tilted", "cross-thread", "advance")), reason
 
 
-def test_sensor_dropout_stops_motion_and_fails_the_leaf():
+def test_sensor_dropout_fails_the_leaf_and_the_arm_backs_off():
+    # The fault comes mid-move (100 mm/s): the arm stops where it measurably is, then withdraws
+    # fault_backoff_mm (1 mm) along its approach axis — up, the tool pointing down — and holds.
     cell = build_backend(world_from_dict({"tool": "mounted_body", "sensor": {"dropout_at_s": 1.0}}))
     ctx = SkillContext.attach(cell)
     target = cell.named_targets()["socket.above"]
@@ -106,10 +108,15 @@ def test_sensor_dropout_stops_motion_and_fails_the_leaf():
     assert status.name == "FAILURE" and "F/T sensor" in skill.failure.reason
     t_fault = cell.time_s
     p0 = cell.state().tool.pos_m.copy()
+    approach = cell.state().tool.rot[:, 2].copy()  # the tool's z: the way it presses
+    cell.advance(0.8)
+    p1 = cell.state().tool.pos_m.copy()
+    moved = p1 - p0
+    assert -(moved @ approach) == pytest.approx(1e-3, abs=0.3e-3)  # withdrawn about 1 mm
+    assert np.linalg.norm(moved - (moved @ approach) * approach) < 0.5e-3  # straight back, not sideways
     cell.advance(0.2)
-    p1 = cell.state().tool.pos_m
-    assert np.linalg.norm(p1 - p0) / 0.2 < 1e-3  # below 1 mm/s
-    assert cell.time_s == pytest.approx(t_fault + 0.2)
+    assert np.linalg.norm(cell.state().tool.pos_m - p1) / 0.2 < 1e-3  # then it holds: below 1 mm/s
+    assert cell.time_s == pytest.approx(t_fault + 1.0)
     cell.press(10.0, 1.0)  # refused while faulted
     assert cell.mode == "hold"
 
