@@ -35,16 +35,21 @@ class ConsoleObserver:
         self.console = console
 
     def __call__(self, tree=None) -> None:
-        self.show()
-        if self.console.due():
+        # A progress line with every tree print too, not only on the wall clock: a leaf shorter
+        # than the rate limit (0.5 s piped) still shows its own progress (its turns) once.
+        printed = self.show()
+        if self.console.due() or (printed and self.runner.built.context.active_label != "-"):
             self.console.progress(self.progress_text())
 
-    def show(self, force: bool = False) -> None:
+    def show(self, force: bool = False) -> bool:
+        """Print the tree if a status changed (or *force*); whether it printed."""
         r = self.runner
         if r.status.changed or force:
             from ..tree import render_tree
 
             self.console.tree(f"--- t = {r.robot.time_s:.3f} s", render_tree(r.built.root, r.status.shown, r.status.notes))
+            return True
+        return False
 
     def progress_text(self) -> str:
         r = self.runner
