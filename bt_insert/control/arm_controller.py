@@ -144,6 +144,7 @@ class ArmController:
         self.spin_cmd_rad_s = 0.0
         self.compliant = False
         self._back_off: tuple[float, float] | None = None  # a fault's withdrawal, pending the spin's stop
+        self._backing_off_move = False  # the withdrawal's move_to is running
         self._q_ref = q.copy()
         self._dq_ik = self._zero.copy()
         self._dq_ref: np.ndarray = self._zero.copy()
@@ -162,6 +163,7 @@ class ArmController:
     # -------------------------------------------------------------- commands
     def hold(self) -> None:
         self._back_off = None
+        self._backing_off_move = False
         self._leave_press()
         self.mode = "hold"
         self.press_n = self.spin_cmd_rad_s = 0.0
@@ -181,6 +183,16 @@ class ArmController:
         """
         self.hold()
         self._back_off = (float(distance_m), float(speed_m_s))
+
+    @property
+    def backing_off(self) -> bool:
+        """A fault's back-off still under way: pending the spin's stop, or moving to its pose."""
+        if self._back_off is not None:
+            return True
+        if not self._backing_off_move or self._target is None:
+            return False
+        pos_err, ang_err = self.desired.error_to(self._target)
+        return pos_err > 1e-6 or ang_err > 1e-5
 
     def move_to(self, target: Pose, max_speed_m_s: float, max_ang_speed_rad_s: float) -> None:
         self._leave_press()
@@ -243,9 +255,11 @@ class ArmController:
         if self._back_off is not None and self.spin_now_rad_s == 0.0:
             distance, speed = self._back_off
             tool = self.arm.tool_pose(q)
-            target = Pose(tool.pos_m - distance * tool.rot[:, 2], self.desired.rot.copy())
+            # Position and orientation both from the measured pose: the tilt correction pushes too.
+            target = Pose(tool.pos_m - distance * tool.rot[:, 2], tool.rot.copy())
             self._back_off = None
             self.move_to(target, speed, math.radians(5.0))
+            self._backing_off_move = True
         before = self.desired
         # A stepped spin command would ask the wrist for an impulsive torque: slew it instead.
         slew = self.params.spin_accel_limit_rad_s2 * dt

@@ -115,6 +115,11 @@ class RobotInterface(Protocol):
     @property
     def time_s(self) -> float: ...
 
+    @property
+    def backing_off(self) -> bool:
+        """A fault's protective motion (an arm backing off) still under way: the runner waits for it."""
+        ...
+
     def state(self) -> RobotState: ...
 
     def last_sample(self) -> Sample: ...
@@ -127,7 +132,7 @@ class RobotInterface(Protocol):
         """Zero the F/T sensor at its current reading (bias removal, as on hardware)."""
 
     def hold(self) -> None:
-        """Stop all motion and hold the current tool pose."""
+        """Stop all motion and hold the current tool pose (a faulted robot keeps backing off)."""
 
     def move_to(self, target: Pose, max_speed_m_s: float, max_ang_speed_rad_s: float) -> None:
         """Track *target* (tool frame in the world) with speed-limited Cartesian motion."""

@@ -9,8 +9,8 @@ Per cycle (default 100 Hz of simulated time)::
 The run ends when the root succeeds or fails. Ctrl-C (SIGINT) halts the tree — every running
 leaf stops its motion, cleanups finish their handlers — then the robot holds for
 ``hold_after_interrupt_s`` (0.5 s) of simulated time, still logged, and the run exits 130. A
-run that fails on a robot fault (a lost or NaN force sample) runs on for ``back_off_after_fault_s``
-(1 s), logged, while the robot backs off by itself (its press released, the tool withdrawn). A
+run that fails on a robot fault (a lost or NaN force sample) runs on, logged, while the robot
+backs off by itself (its press released, the tool withdrawn) and 0.2 s more (5 s at most). A
 second Ctrl-C abandons running cleanups; a third raises ``KeyboardInterrupt``. Whatever
 happens, ``summary.json`` is written and every observer closed (``try/finally``).
 
@@ -49,8 +49,10 @@ class RunOptions:
     flush_period_s: float = 0.1
     hold_after_interrupt_s: float = 0.5
     #: A robot fault ends the run with the robot backing off (its own protective motion: the
-    #: press released, the tool withdrawn); the run goes on this long, logged, to let it finish.
-    back_off_after_fault_s: float = 1.0
+    #: press released, the tool withdrawn); the run goes on, logged, until it has and
+    #: ``back_off_settle_s`` more, or at most ``back_off_max_s``.
+    back_off_max_s: float = 5.0
+    back_off_settle_s: float = 0.2
     max_time_s: float = 3600.0
     #: Record an mp4 of the run here (``--video``); ``None``: render nothing.
     video: str | None = None
@@ -163,15 +165,21 @@ class TreeRunner(RunSession):
 
     def _let_back_off(self) -> None:
         """After a robot fault, run on while the robot backs off (logged), so the log shows it."""
-        fault = self.robot.state().fault
-        if fault is None:
+        robot = self.robot
+        if self.failure is None or self.failure.get("limit") != "fault" or not robot.backing_off:
             return
-        duration_s = self.options.back_off_after_fault_s
-        self.built.context.log("back_off", duration_s=duration_s, fault=fault)
-        t_end = self.robot.time_s + duration_s
-        while self.robot.time_s < t_end - 1e-9:
+        options = self.options
+        self.built.context.log("back_off", max_s=options.back_off_max_s, fault=robot.state().fault)
+        t_start, settled_at = robot.time_s, None
+        while robot.time_s - t_start < options.back_off_max_s - 1e-9 and not self.interrupts.count:
+            if settled_at is None and not robot.backing_off:
+                settled_at = robot.time_s
+            if settled_at is not None and robot.time_s - settled_at >= options.back_off_settle_s - 1e-9:
+                break
             self.advance()
             self.observe()
+        self.built.context.log("backed_off", duration_s=round(robot.time_s - t_start, 3),
+                               complete=not robot.backing_off)
 
     def observe(self) -> None:
         """Run the per-tick observers outside a tick (a hold, a cleanup finishing after a halt)."""

@@ -277,6 +277,11 @@ class ArmCell(MujocoBackend):
         # its reference by kv·q̇/kp (6° on the wrist at 60°/s).
         self.data.ctrl[self._act] = q_ref + (tau_ff + self._kv * dq_ref) / self._kp
 
+    @property
+    def backing_off(self) -> bool:
+        """A fault's back-off still under way (the physics running: a frozen state cannot move)."""
+        return self.fault is not None and not self._frozen and self.controller.backing_off
+
     def _on_fault(self) -> None:
         super()._on_fault()
         # Every bad sample trips again (a dropout burst is many): the back-off starts once.

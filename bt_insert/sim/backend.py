@@ -15,9 +15,10 @@ MuJoCo reports the force the parent applies to the part; we negate it, so the re
 force the fixed part receives from what presses on it: pressing down gives **fz < 0**.
 
 Faults stop motion and are reported in :meth:`state` and :attr:`fault`: a non-finite F/T
-reading switches the backend to hold (and it stays there: every later command is ignored) while
-the physics keeps running; a non-finite state, or MuJoCo's bad-acceleration warning (after which
-MuJoCo silently resets the state), also freezes the physics.
+reading switches the backend to hold (and it stays there: every later command is ignored; an arm
+first backs off, :attr:`backing_off` while it does) while the physics keeps running; a
+non-finite state, or MuJoCo's bad-acceleration warning (after which MuJoCo silently resets the
+state), also freezes the physics.
 """
 
 from __future__ import annotations
@@ -205,6 +206,11 @@ class MujocoBackend:
             bad = int(np.flatnonzero(~np.isfinite(np.concatenate([d.qpos, d.qvel])))[0])
             return f"non-finite state (qpos/qvel entry {bad}) at t = {d.time:.3f} s"
         return None
+
+    @property
+    def backing_off(self) -> bool:
+        """A fault's protective motion still under way (an arm's back-off; none here)."""
+        return False
 
     def _trip(self, reason: str) -> None:
         if self.fault is None:

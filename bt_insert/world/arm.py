@@ -120,8 +120,9 @@ def parse_arm_world(raw: Mapping[str, Any]) -> ArmWorld:
         pad_friction = _number("pad_friction", pad_friction)
     control = mapping("control", raw.get("control"), {f.name for f in dataclasses.fields(ControlParams)})
     for key, value in control.items():
-        # Damping may be .inf: that axis of the compliance is locked (held rigidly).
-        number(f"control.{key}", value, minimum=ARM_RANGES["control"][0],
+        # Damping may be .inf: that axis of the compliance is locked (held rigidly). A fault's
+        # back-off must move, or it never releases the press.
+        number(f"control.{key}", value, minimum=0.1 if key == "fault_backoff_speed_mm_s" else ARM_RANGES["control"][0],
                allow_inf=key.endswith("damping_ns_m") or key.endswith("damping_nms_rad"))
     return ArmWorld(tool=tool, pads=pads, pad_friction=pad_friction, socket=socket, bulb=bulb, control=control)
 

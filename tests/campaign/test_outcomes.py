@@ -187,8 +187,8 @@ def test_a_misplaced_socket_makes_the_bulb_tree_fail_rather_than_lie(tmp_path):
 
 def test_a_fault_in_the_screw_in_ends_with_the_arm_backed_off_and_logged(tmp_path):
     # A 200 ms dropout at 18 s, during EngageTurns on the Gen3: the leaf fails on the robot
-    # fault, and the run goes on for back_off_after_fault_s (1 s), logged, while the arm releases
-    # its press and withdraws along its approach axis (the thread, engaged, holds it back).
+    # fault, and the run goes on, logged, while the arm releases its press and withdraws along
+    # its approach axis (the thread, engaged, holds it back), then 0.2 s more.
     out = tmp_path / "fault"
     code, _, err = run_cli("run", TREES / "bulb_insertion.yaml", "--out", out, "--quiet", "--no-plot",
                            "--set", "world.sensor.dropouts_s=[[18.0, 0.2]]")
@@ -197,13 +197,22 @@ def test_a_fault_in_the_screw_in_ends_with_the_arm_backed_off_and_logged(tmp_pat
     events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
     back_off = [e for e in events if e["event"] == "back_off"]
     assert len(back_off) == 1 and "F/T sensor" in back_off[0]["fault"]
+    done = [e for e in events if e["event"] == "backed_off"]
+    assert len(done) == 1 and done[0]["complete"] is True and 0.2 < done[0]["duration_s"] < 5.0
     with open(out / "log.csv") as f:
         rows = list(csv.DictReader(f))
     t = np.array([float(r["t"]) for r in rows])
     z = np.array([float(r["tool_z"]) for r in rows])
     fz = np.array([float(r["fz"]) for r in rows])
-    assert t[-1] == pytest.approx(18.0 + 1.0, abs=0.02)  # the back-off is in the log
+    assert t[-1] == pytest.approx(18.0 + done[0]["duration_s"], abs=0.02)  # the back-off is in the log
     at_fault = np.searchsorted(t, 18.0)
     assert fz[at_fault - 1] < -3.0  # pressing (the sensor under the socket reads the press as -Fz)
     assert fz[-1] > -0.5  # the press released: no push left (the withdrawal pulls on the thread)
     assert z[-1] - z[at_fault] > 0.2e-3  # withdrawn upward
+
+
+def test_a_back_off_that_cannot_move_is_refused_before_anything_runs(tmp_path):
+    # A zero speed would never release the press: the world's validation says so, exit 2.
+    code, _, err = run_cli("run", TREES / "bulb_insertion.yaml", "--out", tmp_path / "x", "--quiet",
+                           "--set", "world.control.fault_backoff_speed_mm_s=0")
+    assert code == 2 and "fault_backoff_speed_mm_s" in err and "minimum 0.1" in err, err

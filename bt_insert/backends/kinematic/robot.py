@@ -69,6 +69,10 @@ class KinematicRobot:
 
     # ------------------------------------------------------------------ interface
     @property
+    def backing_off(self) -> bool:  # no fault ever moves it
+        return False
+
+    @property
     def time_s(self) -> float:
         return self.t
 
