@@ -1,6 +1,6 @@
 # Faults a real cell meets: a sensor bias step after the tare, bursts of dropped samples, single
 # NaN readings, a saturating sensor, drift, imperfect threads — on a near-nominal cell. Every run
-# must end in a clear failure (the robot holding) or a true success: never a crash (a defect),
+# must end in a clear failure (the robot backed off) or a true success: never a crash (a defect),
 # never a false success.
 #
 #   bt-insert campaign campaigns/faults.yaml --out runs/faults
