@@ -78,7 +78,7 @@ class Sample:
     press_cmd_n: float  # commanded press force along the tool axis (0 when not pressing)
     spin_cmd_rad_s: float  # commanded spin about the tool axis
     spin_torque_nm: float  # measured drive torque about the tool axis
-    mode: str  # "hold" | "move_to" | "velocity" | "press"
+    mode: str  # "hold" | "move_to" | "velocity" | "press" | "back_off" (after a fault)
 
 
 @dataclass(frozen=True)

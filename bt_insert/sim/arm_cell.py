@@ -264,6 +264,8 @@ class ArmCell(MujocoBackend):
         q = d.qpos[self._qadr]
         ctl = self.controller
         cmd = ctl.step(q, self.tool_wrench, self.timer)
+        if self.mode == "back_off" and not ctl.backing_off:
+            self.mode = "hold"
         self._write_servos(cmd.q_ref, cmd.dq_ref, cmd.tau_ff)
         if self._fingers:
             step = self.params.gripper_speed_m_s * self.control_period_s
@@ -288,6 +290,8 @@ class ArmCell(MujocoBackend):
         if not self._backing_off:
             self._backing_off = True
             self.controller.back_off(self.params.fault_backoff_mm * 1e-3, self.params.fault_backoff_speed_mm_s * 1e-3)
+        if self.backing_off:
+            self.mode = "back_off"  # the log says what the arm does (hold once it is back)
 
 
 __all__ = ["ArmCell"]

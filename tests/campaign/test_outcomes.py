@@ -209,6 +209,8 @@ def test_a_fault_in_the_screw_in_ends_with_the_arm_backed_off_and_logged(tmp_pat
     assert fz[at_fault - 1] < -3.0  # pressing (the sensor under the socket reads the press as -Fz)
     assert fz[-1] > -0.5  # the press released: no push left (the withdrawal pulls on the thread)
     assert z[-1] - z[at_fault] > 0.2e-3  # withdrawn upward
+    modes = [r["mode"] for r in rows[at_fault:]]
+    assert "back_off" in modes and modes[-1] == "hold"  # the log says what the arm did
 
 
 def test_a_back_off_that_cannot_move_is_refused_before_anything_runs(tmp_path):

@@ -101,4 +101,6 @@ def test_a_sensor_dropout_at_the_wrist_or_joints_stops_the_arm_and_fails_the_lea
     assert run_skill(run.ctx, move).name == "FAILURE"
     assert "robot fault: F/T sensor" in move.failure.reason
     run.cell.tare()  # a tare on a dead sensor faults too, it does not raise
-    assert run.cell.state().fault is not None and run.cell.mode == "hold"
+    assert run.cell.state().fault is not None and run.cell.mode == "back_off"  # withdrawing
+    run.cell.advance(1.0)
+    assert run.cell.mode == "hold"  # and back
