@@ -89,10 +89,15 @@ def _one_run(runner_cls, spec, out: Path, tick_hz: float, **kwargs) -> tuple[dic
     return row, runner
 
 
-def run_episode(tree: str = "trees/bulb_insertion.yaml", *, all_1khz: bool = False, episodes: int = EPISODES) -> dict:
-    """*episodes* untimed runs (median real-time factor), then one timed run for the breakdown."""
-    sets = ["world.control={ik_rate_hz: 1000}"] if all_1khz else []
-    spec = load_tree(tree, sets=sets)
+def run_episode(tree: str = "trees/bulb_insertion.yaml", *, all_1khz: bool = False, episodes: int = EPISODES,
+                sets: tuple[str, ...] = ()) -> dict:
+    """*episodes* untimed runs (median real-time factor), then one timed run for the breakdown.
+
+    *sets* are ``--set`` overrides of the tree (``world.thread.max_chord_mm=4.5``): a speed lever
+    measured by this very benchmark, beside the shipped tree's numbers from another run.
+    """
+    sets = (*sets, *(["world.control.ik_rate_hz=1000"] if all_1khz else []))
+    spec = load_tree(tree, sets=list(sets))
     tick_hz = 1000.0 if all_1khz else 100.0
     timer = TickTimer()
     with tempfile.TemporaryDirectory() as out:
@@ -109,7 +114,7 @@ def run_episode(tree: str = "trees/bulb_insertion.yaml", *, all_1khz: bool = Fal
     timed_loop_us = timed["loop_s"] * 1e6 / ms
     return {
         "rates": "every loop at 1 kHz" if all_1khz else "default (tree 100 Hz, IK 250 Hz, rest 1 kHz)",
-        "episodes": episodes, "runs": runs, "timed_run": timed,
+        "sets": list(sets), "episodes": episodes, "runs": runs, "timed_run": timed,
         "status": runs[0]["status"], "outcome": runs[0]["outcome"],
         "sim_time_s": runs[0]["sim_time_s"],
         "wall_time_s": round(statistics.median(r["wall_time_s"] for r in runs), 2),
@@ -124,9 +129,10 @@ def run_episode(tree: str = "trees/bulb_insertion.yaml", *, all_1khz: bool = Fal
     }
 
 
-def run(root: str | Path | None = None, episodes: int = EPISODES) -> dict:
+def run(root: str | Path | None = None, episodes: int = EPISODES, sets: tuple[str, ...] = ()) -> dict:
     tree = str(tree_path(root, "bulb_insertion.yaml"))
-    return {"default": run_episode(tree, episodes=episodes), "all_1khz": run_episode(tree, all_1khz=True, episodes=1)}
+    return {"default": run_episode(tree, episodes=episodes, sets=sets),
+            "all_1khz": run_episode(tree, all_1khz=True, episodes=1, sets=sets)}
 
 
 def report(out: dict) -> str:

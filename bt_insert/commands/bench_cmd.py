@@ -22,20 +22,30 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="which benchmarks (default: all)")
     parser.add_argument("--grid", action="store_true", help="cell: also run the socket-error grid (9 insertions)")
     parser.add_argument("--json", action="store_true", help="print JSON only")
+    parser.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                        help="episode: override the tree as `bt-insert run --set` does (repeatable), to measure "
+                             "a speed lever, e.g. world.thread.max_chord_mm=4.5; recorded in the JSON")
+    parser.add_argument("--episodes", type=int, default=None, metavar="N",
+                        help="episode: untimed runs whose median is the real-time factor (default 5)")
     parser.add_argument("--root", default=None, metavar="DIR",
                         help="episode, threads, misaligned, campaign: the checkout whose trees/ to use (default: "
                              "the installed trees, bt_insert.paths.trees_dir())")
 
 
 def main(args: argparse.Namespace) -> int:
-    from ..exceptions import UnknownChoiceError
+    from ..exceptions import ConfigError, UnknownChoiceError
     from ..provenance import provenance
 
     for which in args.which:
         if which not in BENCHMARKS:
             raise UnknownChoiceError("benchmark", which, BENCHMARKS)
     # Each benchmark module has run(**options) -> dict and report(dict) -> str.
-    options = {"episode": {"root": args.root}, "threads": {"root": args.root}, "cell": {"grid": args.grid},
+    episode: dict = {"root": args.root, "sets": tuple(args.sets)}
+    if args.episodes is not None:
+        if args.episodes < 1:
+            raise ConfigError(f"--episodes must be at least 1, got {args.episodes}")
+        episode["episodes"] = args.episodes
+    options = {"episode": episode, "threads": {"root": args.root}, "cell": {"grid": args.grid},
                "misaligned": {"root": args.root}, "sensing": {}, "campaign": {"root": args.root}}
     out: dict = provenance()  # versions, git, platform: what the numbers were measured on
     # How busy the machine was: benchmarks on a shared machine are only comparable in one run.

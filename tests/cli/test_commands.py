@@ -120,7 +120,8 @@ def test_bench_selects_all_benchmarks_by_default_and_refuses_unknown_ones(monkey
         monkeypatch.setattr(module, "report", lambda out, _name=name: f"{_name} report")
     code, out, _ = run_cli("bench")
     assert code == 0 and [c[0] for c in calls] == ["episode", "threads", "cell", "misaligned", "sensing", "campaign"]
-    assert calls[0][1] == {"root": None} and calls[2][1] == {"grid": False} and calls[3][1] == {"root": None}
+    assert calls[0][1] == {"root": None, "sets": ()}
+    assert calls[2][1] == {"grid": False} and calls[3][1] == {"root": None}
     assert "episode report\n\nthreads report\n\ncell report\n\nmisaligned report\n\nsensing report\n\ncampaign report" in out
     assert '"versions"' not in out and "versions: {" in out  # the provenance line heads the text report
     calls.clear()
@@ -128,6 +129,17 @@ def test_bench_selects_all_benchmarks_by_default_and_refuses_unknown_ones(monkey
     assert code == 0 and calls == [("cell", {"grid": True})]
     code, _, err = run_cli("bench", "fast")
     assert code == 2 and "unknown benchmark 'fast'" in err and len(err.strip().splitlines()) == 1
+    calls.clear()  # a lever measured by the benchmark itself: the overrides reach the episode
+    code, _, _ = run_cli("bench", "episode", "--set", "world.thread.max_chord_mm=4.5", "--episodes", "2")
+    lever = {"root": None, "sets": ("world.thread.max_chord_mm=4.5",), "episodes": 2}
+    assert code == 0 and calls == [("episode", lever)]
+    code, _, err = run_cli("bench", "episode", "--episodes", "0")
+    assert code == 2 and "--episodes must be at least 1" in err
+
+
+def test_a_bad_bench_override_is_refused_before_anything_runs():
+    code, out, err = run_cli("bench", "episode", "--set", "world.bogus=1", "--episodes", "1")
+    assert code == 2 and "world.bogus: unknown key 'bogus'" in err and "valid: " in err and out == "", err
 
 
 def test_a_package_without_its_backend_entry_points_says_so_in_one_line(monkeypatch):
