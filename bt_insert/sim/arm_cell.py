@@ -74,7 +74,7 @@ class ArmCell(MujocoBackend):
         self._kv = -m.actuator_biasprm[self._act, 2].copy()
         arm_spec, _ = build_cell_spec(world, description, parts=False)
         arm_mj = arm_spec.compile()
-        self._backing_off = False  # set by the first fault (the back-off runs once)
+        self._back_off_started = False  # set by the first fault (the back-off runs once)
         self.controller = ArmController(arm_mj, description, self.params, tool_frame="tool",
                                         rate_hz=world.sensor.rate_hz)
         self.arm = self.controller.arm
@@ -287,8 +287,8 @@ class ArmCell(MujocoBackend):
     def _on_fault(self) -> None:
         super()._on_fault()
         # Every bad sample trips again (a dropout burst is many): the back-off starts once.
-        if not self._backing_off:
-            self._backing_off = True
+        if not self._back_off_started:
+            self._back_off_started = True
             self.controller.back_off(self.params.fault_backoff_mm * 1e-3, self.params.fault_backoff_speed_mm_s * 1e-3)
         if self.backing_off:
             self.mode = "back_off"  # the log says what the arm does (hold once it is back)

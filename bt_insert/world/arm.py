@@ -33,7 +33,14 @@ ARM_TARGETS = ("home", "retract", "ready", "bulb.pregrasp", "bulb.grasp", "bulb.
 ARM_RANGES: dict[str, tuple[float | None, float | None]] = {
     "socket.tilt_deg": (-10, 10), "socket.tilt_dir_deg": (-720, 720), "bulb.offset_mm": (-10, 10),
     "pad_friction": (0.05, 5), "control": (0, None),
+    # A fault's back-off must move, or it never releases the press.
+    "control.fault_backoff_speed_mm_s": (0.1, None),
 }
+
+
+def _control_range(key: str) -> tuple[float | None, float | None]:
+    """The bounds of ``control.<key>``: its own entry, else every control value's."""
+    return ARM_RANGES.get(f"control.{key}", ARM_RANGES["control"])
 
 
 def _number(key: str, value: Any) -> float:
@@ -120,9 +127,9 @@ def parse_arm_world(raw: Mapping[str, Any]) -> ArmWorld:
         pad_friction = _number("pad_friction", pad_friction)
     control = mapping("control", raw.get("control"), {f.name for f in dataclasses.fields(ControlParams)})
     for key, value in control.items():
-        # Damping may be .inf: that axis of the compliance is locked (held rigidly). A fault's
-        # back-off must move, or it never releases the press.
-        number(f"control.{key}", value, minimum=0.1 if key == "fault_backoff_speed_mm_s" else ARM_RANGES["control"][0],
+        # Damping may be .inf: that axis of the compliance is locked (held rigidly).
+        lo, hi = _control_range(key)
+        number(f"control.{key}", value, minimum=lo, maximum=hi,
                allow_inf=key.endswith("damping_ns_m") or key.endswith("damping_nms_rad"))
     return ArmWorld(tool=tool, pads=pads, pad_friction=pad_friction, socket=socket, bulb=bulb, control=control)
 
@@ -151,7 +158,8 @@ def arm_world_schema() -> dict[str, Any]:
     def scoped(prefix: str) -> dict[str, tuple[float | None, float | None]]:
         return {k.removeprefix(prefix): v for k, v in ARM_RANGES.items() if k.startswith(prefix)}
 
-    control = dataclass_properties(ControlParams, {f.name: ARM_RANGES["control"] for f in dataclasses.fields(ControlParams)})
+    control = dataclass_properties(ControlParams,
+                                   {f.name: _control_range(f.name) for f in dataclasses.fields(ControlParams)})
     return {
         "tool": choice_schema(TOOLS, "what the flange carries: the gripper, or the moving part mounted rigidly"),
         "pads": choice_schema(PADS, "the gripper's pads: the orientation-locking adapter or flat"),
