@@ -135,9 +135,12 @@ def backspin_test(turns: float = 4.0, preset: str = "e27") -> CellRun:
     return run
 
 
-def bulb_backspin(pads: str = "locking_adapter", turns: float = 4.0) -> CellRun:
-    """Grasp the bulb, press it on the socket and back-spin *turns*; track its slip in the grip."""
-    run = make_cell(pads=pads)
+def bulb_backspin(pads: str = "locking_adapter", turns: float = 4.0, **world: Any) -> CellRun:
+    """Grasp the bulb, press it on the socket and back-spin *turns*; track its slip in the grip.
+
+    *world* overrides the cell's world (``thread={"preset": "e27", "max_chord_mm": 3.0}``).
+    """
+    run = make_cell(pads=pads, **world)
     grasp_bulb(run)
     slip = BulbInGrip(run.cell)
     approach_and_touch(run)

@@ -173,7 +173,11 @@ def _add_root(body, pair: ThreadPair, name: str, *, friction: float | None) -> N
         return
     fixed, rc = pair.fixed, ROOT_CAPSULE_RADIUS_M
     if pair.moving.kind == "external":  # inside the mate's crest: the capsules' outer edge on the root
-        ring = (fixed.ridge_radius_mm - fixed.crest_radius_mm) * 1e-3 - ROOT_CLEARANCE_M - rc
+        # The play is from the mate's crest where its capsules' middles come nearest, at the
+        # lead-in's chord: the root of a model cut at that chord all along. The coarser chords
+        # past the lead-in come closer (0.06 mm of play for the e27 at 6 mm), and centre the part
+        # as the finer ones' flanks do (tests/cell/test_fast_model_insertion.py).
+        ring = (fixed.ridge_radius_mm - fixed.lead_in_sag_mm - fixed.crest_radius_mm) * 1e-3 - ROOT_CLEARANCE_M - rc
     else:  # a nut-like part: the root is outside the mate's crest
         ring = (fixed.ridge_radius_mm + fixed.crest_radius_mm) * 1e-3 + ROOT_CLEARANCE_M + rc
     bottom = BULB_RIDGE_Z0_M + pair.moving.lead_mm * 1e-3

@@ -74,7 +74,8 @@ def add_ridges(body, pair: ThreadPair, role: Literal["fixed", "moving"], *, pos_
     geoms: list = []
     if not pair.smooth:
         for k in range(spec.starts):
-            nodes = spec.nodes_m(k) @ rot.T + origin
+            # The fixed ridge leads in at its top end (the mouth), the moving one at its lowest.
+            nodes = spec.nodes_m(k, "end" if role == "fixed" else "start") @ rot.T + origin
             geoms += _add_capsule_chain(body, nodes, rho, name=f"{role}_ridge{k}", contact=contact,
                                         contype=bits[0], conaffinity=bits[1], rgba=rgba)
         return geoms

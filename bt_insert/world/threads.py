@@ -61,7 +61,13 @@ class ThreadSpec:
         kind: ``"external"`` (a bolt, a bulb cap) or ``"internal"`` (a nut, a socket).
         starts: Number of thread starts; the lead is ``pitch_mm * starts``.
         hand: ``"right"`` or ``"left"``.
-        max_chord_mm: Longest allowed capsule (chord of the helix).
+        max_chord_mm: Longest allowed capsule (chord of the helix) away from the lead-in. 6 mm:
+            the physics cost follows the capsule count, and on the bulb's 12.35 mm ridge radius a
+            6 mm chord sags 0.37 mm against 0.09 at 3 mm (``tests/cell/test_fast_model_*.py``).
+        lead_in_turns: Turns at the ridge's lead-in end (the fixed part's mouth, the moving part's
+            tip) cut at ``lead_in_chord_mm``: the click is those two ends passing, and the part
+            rides on them while it is back-spun.
+        lead_in_chord_mm: Longest capsule over the lead-in.
         imperfection_sigma_mm: Std. dev. of a per-node radial error, mimicking 3D-printed parts.
         start_angle_deg: Angle of the ridge's first end (s = 0) about the axis.
         seed: Seed of the imperfection.
@@ -75,7 +81,9 @@ class ThreadSpec:
     kind: Kind
     starts: int = 1
     hand: Hand = "right"
-    max_chord_mm: float = 3.0
+    max_chord_mm: float = 6.0
+    lead_in_turns: float = 1.0
+    lead_in_chord_mm: float = 3.0
     imperfection_sigma_mm: float = 0.0
     start_angle_deg: float = 0.0
     seed: int = 0
@@ -103,6 +111,37 @@ class ThreadSpec:
         """Axial extent of the ridge centre line."""
         return self.turns * self.lead_mm
 
+    @property
+    def chord_sag_mm(self) -> float:
+        """How far inside the ridge radius a capsule's middle comes at most (its chord's sagitta)."""
+        return self._sag_mm(float(np.max(np.diff(self.segment_turns()))))
+
+    @property
+    def lead_in_sag_mm(self) -> float:
+        """The sagitta of the lead-in's capsules (of the first capsule from the leading end)."""
+        s = self.segment_turns()
+        return self._sag_mm(float(s[1] - s[0]))
+
+    def _sag_mm(self, segment_turns: float) -> float:
+        return self.ridge_radius_mm * (1 - math.cos(math.pi * segment_turns))
+
+    def segment_turns(self, lead_in: Literal["start", "end"] = "start") -> np.ndarray:
+        """The capsules' end points as turns along the helix, s ∈ [0, turns], increasing.
+
+        The first (``lead_in="start"``) or last ``lead_in_turns`` are cut at ``lead_in_chord_mm``,
+        the rest at ``max_chord_mm``; each stretch into equal chords.
+        """
+        turn_len = math.hypot(2 * math.pi * self.ridge_radius_mm, self.lead_mm)
+        fine = min(max(self.lead_in_turns, 0.0), self.turns)
+        n_fine = math.ceil(fine * turn_len / self.lead_in_chord_mm) if fine > 0 else 0
+        n_body = math.ceil((self.turns - fine) * turn_len / self.max_chord_mm) if self.turns > fine else 0
+        if n_fine + n_body < 2:
+            s = np.linspace(0.0, self.turns, 3)
+        else:
+            s = np.concatenate([np.linspace(0.0, fine, n_fine + 1)[:-1] if n_fine else np.zeros(0),
+                                np.linspace(fine, self.turns, n_body + 1) if n_body else np.array([fine])])
+        return s if lead_in == "start" else self.turns - s[::-1]
+
     def validate(self) -> None:
         """Raise :class:`ThreadSpecError` naming the field and the limit it breaks."""
         checks: list[tuple[str, Any, bool, str]] = [
@@ -120,6 +159,8 @@ class ThreadSpec:
             ),
             ("turns", self.turns, self.turns > 0, "must be > 0"),
             ("max_chord_mm", self.max_chord_mm, self.max_chord_mm > 0, "must be > 0"),
+            ("lead_in_chord_mm", self.lead_in_chord_mm, self.lead_in_chord_mm > 0, "must be > 0"),
+            ("lead_in_turns", self.lead_in_turns, self.lead_in_turns >= 0, "must be >= 0"),
             ("imperfection_sigma_mm", self.imperfection_sigma_mm, self.imperfection_sigma_mm >= 0, "must be >= 0"),
         ]
         for name, value, ok, limit in checks:
@@ -142,17 +183,19 @@ class ThreadSpec:
                 f"{self.pitch_mm} mm and depth {depth:.3f} mm",
             )
         # Centre-line sag of a chord must stay small against the radial engagement.
-        if self.max_chord_mm > 0.5 * self.ridge_radius_mm:
-            raise ThreadSpecError(
-                "max_chord_mm", self.max_chord_mm, f"must be <= half the ridge radius ({0.5 * self.ridge_radius_mm:.2f} mm)"
-            )
+        for name in ("max_chord_mm", "lead_in_chord_mm"):
+            if getattr(self, name) > 0.5 * self.ridge_radius_mm:
+                raise ThreadSpecError(
+                    name, getattr(self, name), f"must be <= half the ridge radius ({0.5 * self.ridge_radius_mm:.2f} mm)"
+                )
 
-    def nodes_m(self, start: int) -> np.ndarray:
-        """Capsule end points (N+1, 3) in metres of one start, in the thread frame."""
+    def nodes_m(self, start: int, lead_in: Literal["start", "end"] = "start") -> np.ndarray:
+        """Capsule end points (N+1, 3) in metres of one start, in the thread frame.
+
+        *lead_in* is the ridge's end that leads in (see :meth:`segment_turns`).
+        """
         r = self.ridge_radius_mm
-        turn_len = math.hypot(2 * math.pi * r, self.lead_mm)
-        n_seg = max(2, math.ceil(self.turns * turn_len / self.max_chord_mm))
-        s = np.linspace(0.0, self.turns, n_seg + 1)
+        s = self.segment_turns(lead_in)
         phi = math.radians(self.start_angle_deg) + 2 * math.pi * start / self.starts + self.hand_sign * 2 * math.pi * s
         radius = np.full_like(s, r)
         if self.imperfection_sigma_mm > 0:

@@ -39,7 +39,8 @@ def test_the_root_is_a_ring_the_play_inside_the_sockets_crest():
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     outer = [math.hypot(*data.geom_xpos[i][:2]) + model.geom_size[i][0] for i in roots]
-    crest = (pair.fixed.ridge_radius_mm - pair.fixed.crest_radius_mm) * 1e-3  # the socket's crest, inside
+    # The socket's crest, inside, where it comes nearest at the lead-in's chord: the middle of a capsule.
+    crest = (pair.fixed.ridge_radius_mm - pair.fixed.lead_in_sag_mm - pair.fixed.crest_radius_mm) * 1e-3
     np.testing.assert_allclose(outer, crest - ROOT_CLEARANCE_M, atol=1e-9)
     # From the ridge's second turn up, and only against the socket's thread.
     bottoms = [data.geom_xpos[i][2] - model.geom_size[i][1] - model.geom_size[i][0] for i in roots]

@@ -1,5 +1,6 @@
 """Thread geometry: presets, helix nodes, imperfection, validation, and the MjSpec build."""
 
+import dataclasses
 import math
 
 import mujoco
@@ -56,7 +57,30 @@ def test_large_diameters_get_more_segments_not_longer_chords():
     large = thread_preset("m55x4").fixed
     n_small, n_large = len(small.nodes_m(0)), len(large.nodes_m(0))
     assert n_large > 1.8 * n_small
-    assert np.linalg.norm(np.diff(large.nodes_m(0), axis=0), axis=1).max() <= 3.0e-3 + 1e-12
+    chords = np.linalg.norm(np.diff(large.nodes_m(0), axis=0), axis=1)
+    assert chords.max() <= large.max_chord_mm * 1e-3 + 1e-12
+    # The lead-in (the first turn from the leading end) is cut finer, at its own chord.
+    turn_len = np.hypot(2 * np.pi * large.ridge_radius_mm, large.lead_mm) * 1e-3
+    n_lead = int(np.ceil(large.lead_in_turns * turn_len / (large.lead_in_chord_mm * 1e-3)))
+    assert chords[:n_lead].max() <= large.lead_in_chord_mm * 1e-3 + 1e-12 < chords[n_lead:].min()
+
+
+def test_the_lead_in_is_at_the_end_asked_and_the_same_helix_either_way():
+    spec = thread_preset("e27").fixed
+    start, end = spec.nodes_m(0, "start"), spec.nodes_m(0, "end")
+    assert len(start) == len(end)
+    np.testing.assert_allclose(start[[0, -1]], end[[0, -1]], atol=1e-12)  # same ends of the same helix
+    c_start = np.linalg.norm(np.diff(start, axis=0), axis=1)
+    c_end = np.linalg.norm(np.diff(end, axis=0), axis=1)
+    np.testing.assert_allclose(c_start, c_end[::-1], atol=1e-12)  # the chords mirrored
+    assert c_start[0] < c_start[-1] and c_end[-1] < c_end[0]
+    # All on the helix: radius and the height's lead per turn.
+    r = np.hypot(end[:, 0], end[:, 1])
+    np.testing.assert_allclose(r, spec.ridge_radius_mm * 1e-3, atol=1e-12)
+    # Uniform when the lead-in is off.
+    flat = dataclasses.replace(spec, lead_in_turns=0.0)
+    chords = np.linalg.norm(np.diff(flat.nodes_m(0), axis=0), axis=1)
+    np.testing.assert_allclose(chords, chords[0], rtol=1e-9)
 
 
 def test_imperfection_is_seeded_and_has_the_requested_scatter():
