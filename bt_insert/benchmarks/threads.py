@@ -29,17 +29,21 @@ from ..tree import load_tree
 RIG_TREE = "backspin_rig.yaml"
 
 
-def _in_contact_rig(world: dict, preset: str, chord_mm: float):
-    rig = build_backend(world_from_dict({**world, "thread": {"preset": preset, "max_chord_mm": chord_mm}}))
+def _in_contact_rig(world: dict, preset: str, chord_mm: float | None):
+    # chord_mm: every capsule that long (the lead-in too); None: the shipped cut, 3 mm over each
+    # ridge's leading turn and 6 mm past it.
+    cut = {} if chord_mm is None else {"max_chord_mm": chord_mm, "lead_in_chord_mm": chord_mm}
+    spec = world_from_dict({**world, "thread": {"preset": preset, **cut}})
+    rig = build_backend(spec)
     ctx = SkillContext.attach(rig)
     run_skill(ctx, DescendUntilForce())
     rig.press(10.0, -math.radians(60.0))
     rig.advance(0.5)
-    return rig
+    return rig, spec.thread_pair().fixed
 
 
-def bench_physics(world: dict, preset: str, chord_mm: float, steps: int, repeats: int = 5) -> dict:
-    rig = _in_contact_rig(world, preset, chord_mm)
+def bench_physics(world: dict, preset: str, chord_mm: float | None, steps: int, repeats: int = 5) -> dict:
+    rig, thread = _in_contact_rig(world, preset, chord_mm)
     m, d = rig.model, rig.data
     step_us, tick_us = [], []
     for _ in range(repeats):
@@ -53,7 +57,8 @@ def bench_physics(world: dict, preset: str, chord_mm: float, steps: int, repeats
     n_thread = sum(1 for i in range(m.ngeom) if m.geom_contype[i] & 0b110)
     step, tick = statistics.median(step_us), statistics.median(tick_us)
     return {
-        "preset": preset, "max_chord_mm": chord_mm, "thread_geoms": n_thread, "contacts": int(d.ncon),
+        "preset": preset, "max_chord_mm": thread.max_chord_mm, "lead_in_chord_mm": thread.lead_in_chord_mm,
+        "thread_geoms": n_thread, "contacts": int(d.ncon),
         "mj_step_us": round(step, 1), "tick_us": round(tick, 1),
         "rtf_physics": round(1e6 * m.opt.timestep / step, 1), "rtf_tick": round(1e6 * rig.control_period_s / tick, 1),
     }
@@ -91,16 +96,17 @@ def bench_detector(n: int = 200_000, repeats: int = 5) -> dict:
 
 def run(root: str | Path | None = None, steps: int = 3000) -> dict:
     world = load_tree(tree_path(root, RIG_TREE)).world
-    rows = [bench_physics(world, p, c, steps) for p in ("e27", "m50x3", "m55x4", "smooth") for c in (1.5, 3.0, 6.0)
-            if not (c == 6.0 and p == "smooth")]
+    rows = [bench_physics(world, p, c, steps) for p in ("e27", "m50x3", "m55x4", "smooth")
+            for c in (None, 1.5, 3.0, 6.0) if not (c == 6.0 and p == "smooth")]
     return {"physics": rows, "detector": bench_detector()}
 
 
 def report(out: dict) -> str:
     lines = [f"{'preset':8} {'chord mm':>8} {'geoms':>6} {'contacts':>8} {'mj_step µs':>11} {'tick µs':>8} "
-             f"{'RTF phys':>8} {'RTF tick':>8}"]
+             f"{'RTF phys':>8} {'RTF tick':>8}   (chord: past the lead-in / over it)"]
     for r in out["physics"]:
-        lines.append(f"{r['preset']:8} {r['max_chord_mm']:8.1f} {r['thread_geoms']:6d} {r['contacts']:8d} "
+        chord = f"{r['max_chord_mm']:g}/{r['lead_in_chord_mm']:g}"
+        lines.append(f"{r['preset']:8} {chord:>8} {r['thread_geoms']:6d} {r['contacts']:8d} "
                      f"{r['mj_step_us']:11.1f} {r['tick_us']:8.1f} {r['rtf_physics']:8.1f} {r['rtf_tick']:8.1f}")
     det = out["detector"]
     lines.append(f"detector: online {det['online_samples_per_s']:,} samples/s ({det['online_us_per_sample']} µs/sample), "

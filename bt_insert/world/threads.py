@@ -140,7 +140,8 @@ class ThreadSpec:
         else:
             s = np.concatenate([np.linspace(0.0, fine, n_fine + 1)[:-1] if n_fine else np.zeros(0),
                                 np.linspace(fine, self.turns, n_body + 1) if n_body else np.array([fine])])
-        return s if lead_in == "start" else self.turns - s[::-1]
+        # Mirrored for a lead-in at the end (a uniform cut is left as it is, to the last bit).
+        return s if lead_in == "start" or n_fine == 0 else self.turns - s[::-1]
 
     def validate(self) -> None:
         """Raise :class:`ThreadSpecError` naming the field and the limit it breaks."""
