@@ -57,7 +57,7 @@ def bench_physics(world: dict, preset: str, chord_mm: float | None, steps: int, 
     n_thread = sum(1 for i in range(m.ngeom) if m.geom_contype[i] & 0b110)
     step, tick = statistics.median(step_us), statistics.median(tick_us)
     return {
-        "preset": preset, "max_chord_mm": thread.max_chord_mm, "lead_in_chord_mm": thread.lead_in_chord_mm,
+        "preset": preset, "max_chord_mm": thread.body_chord_mm, "lead_in_chord_mm": thread.lead_in_chord,
         "thread_geoms": n_thread, "contacts": int(d.ncon),
         "mj_step_us": round(step, 1), "tick_us": round(tick, 1),
         "rtf_physics": round(1e6 * m.opt.timestep / step, 1), "rtf_tick": round(1e6 * rig.control_period_s / tick, 1),

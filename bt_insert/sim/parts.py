@@ -41,12 +41,14 @@ SOCKET_RIDGE_Z0_M = 0.004  # socket floor to the start of its ridge
 BULB_RIDGE_Z0_M = 0.003  # bulb tip to the start of its ridge
 BULB_CAP_LENGTH_M = 0.025
 # The cap's root, the body of the cap between its ridge turns: a ring of vertical capsules that
-# stops the mate's crest ROOT_CLEARANCE_M short of it (the thread's radial play; the ridges'
+# stops the mate's crest ROOT_CLEARANCE_M short of it at the lead-in's chord (the thread's radial
+# play, less past the lead-in where the coarser chords sag closer; the ridges'
 # axial play is 0.3 mm too). Without it the part had nothing behind its ridge: 1-2 mm off its
 # mate's axis it screwed in on one side, its ridge sliding radially past the socket's, and the
 # cue tree reported 30 of 100 such bulbs threaded (misalignment campaign, 422442a). 48 capsules
 # of 2 mm leave 0.1 mm between them for a crest to feel.
 ROOT_CLEARANCE_M = 0.3e-3
+ROOT_MIN_PLAY_M = 0.05e-3  # the least play anywhere (past the lead-in the chords come closer)
 ROOT_CAPSULES = 48
 ROOT_CAPSULE_RADIUS_M = 0.002
 
@@ -175,9 +177,11 @@ def _add_root(body, pair: ThreadPair, name: str, *, friction: float | None) -> N
     if pair.moving.kind == "external":  # inside the mate's crest: the capsules' outer edge on the root
         # The play is from the mate's crest where its capsules' middles come nearest, at the
         # lead-in's chord: the root of a model cut at that chord all along. The coarser chords
-        # past the lead-in come closer (0.06 mm of play for the e27 at 6 mm), and centre the part
-        # as the finer ones' flanks do (tests/cell/test_fast_model_insertion.py).
-        ring = (fixed.ridge_radius_mm - fixed.lead_in_sag_mm - fixed.crest_radius_mm) * 1e-3 - ROOT_CLEARANCE_M - rc
+        # past the lead-in come closer (0.055 mm of play for the e27 at 6 mm), and centre the part
+        # as the finer ones' flanks do (tests/cell/test_fast_model_insertion.py); never closer
+        # than ROOT_MIN_PLAY_M, whatever the cut (a root pressed into the crest of a coaxial part).
+        sag_mm = max(fixed.lead_in_sag_mm, fixed.chord_sag_mm - (ROOT_CLEARANCE_M - ROOT_MIN_PLAY_M) * 1e3)
+        ring = (fixed.ridge_radius_mm - sag_mm - fixed.crest_radius_mm) * 1e-3 - ROOT_CLEARANCE_M - rc
     else:  # a nut-like part: the root is outside the mate's crest
         ring = (fixed.ridge_radius_mm + fixed.crest_radius_mm) * 1e-3 + ROOT_CLEARANCE_M + rc
     bottom = BULB_RIDGE_Z0_M + pair.moving.lead_mm * 1e-3

@@ -80,9 +80,10 @@ def add_ridges(body, pair: ThreadPair, role: Literal["fixed", "moving"], *, pos_
                                         contype=bits[0], conaffinity=bits[1], rgba=rgba)
         return geoms
     moving_r = pair.moving.ridge_radius_mm * 1e-3
+    # The smooth control keeps the finer chord: its rim rides its land all along, as a lead-in does.
     if role == "moving":
         # A closed horizontal ring at the lowest ridge's height: its underside is flat in z.
-        n = max(12, math.ceil(2 * math.pi * moving_r * 1e3 / spec.max_chord_mm))
+        n = max(12, math.ceil(2 * math.pi * moving_r * 1e3 / spec.lead_in_chord))
         ring_phi = np.linspace(0, 2 * math.pi, n, endpoint=False)
         ring = np.column_stack([moving_r * np.cos(ring_phi), moving_r * np.sin(ring_phi), np.zeros(n)])
         return _add_capsule_chain(body, ring @ rot.T + origin, rho, name="moving_rim", contact=contact,
@@ -92,7 +93,7 @@ def add_ridges(body, pair: ThreadPair, role: Literal["fixed", "moving"], *, pos_
 
     z_top = spec.length_mm * 1e-3 + rho
     thickness = 2e-3
-    n = max(12, math.ceil(2 * math.pi * moving_r * 1e3 / spec.max_chord_mm))
+    n = max(12, math.ceil(2 * math.pi * moving_r * 1e3 / spec.lead_in_chord))
     half_tan = moving_r * math.tan(math.pi / n) + 0.5e-3  # slight overlap: no seams to catch on
     for i in range(n):
         phi = 2 * math.pi * i / n

@@ -23,8 +23,9 @@ has radius :math:`D_\text{major}/2 - \rho`, an internal one :math:`D_\text{minor
 D_\text{minor})/2` apart radially; the crests fit between turns only if
 :math:`d^2 + (p/2)^2 > (2\rho)^2`, the gap left being the axial backlash.
 
-Segments are set by a maximum chord length (≈ 3 mm), not a count per turn, so large diameters
-stay as smooth as small ones.
+Segments are set by a maximum chord length, not a count per turn, so large diameters stay as
+smooth as small ones: 3 mm over each ridge's leading turn, 6 mm past it (at most half the ridge
+radius on a small thread), see :meth:`ThreadSpec.segment_turns`.
 
 Example:
     >>> pair = thread_preset("e27")
@@ -45,6 +46,10 @@ import numpy as np
 from ..exceptions import ThreadSpecError, UnknownChoiceError
 
 Kind = Literal["internal", "external"]
+
+#: Default longest capsule past a ridge's lead-in, and over it (mm).
+BODY_CHORD_MM = 6.0
+LEAD_IN_CHORD_MM = 3.0
 Hand = Literal["right", "left"]
 
 
@@ -61,13 +66,15 @@ class ThreadSpec:
         kind: ``"external"`` (a bolt, a bulb cap) or ``"internal"`` (a nut, a socket).
         starts: Number of thread starts; the lead is ``pitch_mm * starts``.
         hand: ``"right"`` or ``"left"``.
-        max_chord_mm: Longest allowed capsule (chord of the helix) away from the lead-in. 6 mm:
-            the physics cost follows the capsule count, and on the bulb's 12.35 mm ridge radius a
-            6 mm chord sags 0.37 mm against 0.09 at 3 mm (``tests/cell/test_fast_model_*.py``).
+        max_chord_mm: Longest allowed capsule (chord of the helix) away from the lead-in; ``None``:
+            :data:`BODY_CHORD_MM` (6 mm), or half the ridge radius on a thread smaller than that
+            allows. The physics cost follows the capsule count, and on the bulb's 12.35 mm ridge
+            radius a 6 mm chord sags 0.37 mm against 0.09 at 3 mm (``tests/cell/test_fast_model_*.py``).
         lead_in_turns: Turns at the ridge's lead-in end (the fixed part's mouth, the moving part's
             tip) cut at ``lead_in_chord_mm``: the click is those two ends passing, and the part
-            rides on them while it is back-spun.
-        lead_in_chord_mm: Longest capsule over the lead-in.
+            rides on them while it is back-spun. 0: the whole ridge at ``max_chord_mm``.
+        lead_in_chord_mm: Longest capsule over the lead-in; ``None``: :data:`LEAD_IN_CHORD_MM`
+            (3 mm), or the body's chord if that is shorter.
         imperfection_sigma_mm: Std. dev. of a per-node radial error, mimicking 3D-printed parts.
         start_angle_deg: Angle of the ridge's first end (s = 0) about the axis.
         seed: Seed of the imperfection.
@@ -81,9 +88,9 @@ class ThreadSpec:
     kind: Kind
     starts: int = 1
     hand: Hand = "right"
-    max_chord_mm: float = 6.0
+    max_chord_mm: float | None = None
     lead_in_turns: float = 1.0
-    lead_in_chord_mm: float = 3.0
+    lead_in_chord_mm: float | None = None
     imperfection_sigma_mm: float = 0.0
     start_angle_deg: float = 0.0
     seed: int = 0
@@ -112,13 +119,28 @@ class ThreadSpec:
         return self.turns * self.lead_mm
 
     @property
+    def body_chord_mm(self) -> float:
+        """The longest capsule past the lead-in: ``max_chord_mm``, or its default."""
+        if self.max_chord_mm is not None:
+            return self.max_chord_mm
+        return min(BODY_CHORD_MM, 0.5 * self.ridge_radius_mm)
+
+    @property
+    def lead_in_chord(self) -> float:
+        """The longest capsule over the lead-in: ``lead_in_chord_mm``, or its default."""
+        if self.lead_in_chord_mm is not None:
+            return self.lead_in_chord_mm
+        return min(LEAD_IN_CHORD_MM, self.body_chord_mm)
+
+    @property
     def chord_sag_mm(self) -> float:
         """How far inside the ridge radius a capsule's middle comes at most (its chord's sagitta)."""
         return self._sag_mm(float(np.max(np.diff(self.segment_turns()))))
 
     @property
     def lead_in_sag_mm(self) -> float:
-        """The sagitta of the lead-in's capsules (of the first capsule from the leading end)."""
+        """The sagitta of the first capsule from the leading end: the lead-in's (the body's when
+        ``lead_in_turns`` is 0)."""
         s = self.segment_turns()
         return self._sag_mm(float(s[1] - s[0]))
 
@@ -128,13 +150,22 @@ class ThreadSpec:
     def segment_turns(self, lead_in: Literal["start", "end"] = "start") -> np.ndarray:
         """The capsules' end points as turns along the helix, s ∈ [0, turns], increasing.
 
-        The first (``lead_in="start"``) or last ``lead_in_turns`` are cut at ``lead_in_chord_mm``,
-        the rest at ``max_chord_mm``; each stretch into equal chords.
+        The first (``lead_in="start"``) or last ``lead_in_turns`` (at most ``turns``) are cut at
+        :attr:`lead_in_chord`, the rest at :attr:`body_chord_mm`; each stretch into equal chords.
+        A stretch shorter than a tenth of its chord joins the other one (no capsule too short to
+        build).
         """
+        if lead_in not in ("start", "end"):
+            raise ValueError(f"lead_in must be 'start' or 'end', got {lead_in!r}")
         turn_len = math.hypot(2 * math.pi * self.ridge_radius_mm, self.lead_mm)
+        fine_chord, body_chord = self.lead_in_chord, self.body_chord_mm
         fine = min(max(self.lead_in_turns, 0.0), self.turns)
-        n_fine = math.ceil(fine * turn_len / self.lead_in_chord_mm) if fine > 0 else 0
-        n_body = math.ceil((self.turns - fine) * turn_len / self.max_chord_mm) if self.turns > fine else 0
+        if fine * turn_len < 0.1 * fine_chord:
+            fine = 0.0
+        elif (self.turns - fine) * turn_len < 0.1 * body_chord:
+            fine = self.turns
+        n_fine = math.ceil(fine * turn_len / fine_chord) if fine > 0 else 0
+        n_body = math.ceil((self.turns - fine) * turn_len / body_chord) if self.turns > fine else 0
         if n_fine + n_body < 2:
             s = np.linspace(0.0, self.turns, 3)
         else:
@@ -159,8 +190,9 @@ class ThreadSpec:
                 f"the inner (minor) diameter must be smaller than the outer (major) diameter {self.major_diameter_mm}",
             ),
             ("turns", self.turns, self.turns > 0, "must be > 0"),
-            ("max_chord_mm", self.max_chord_mm, self.max_chord_mm > 0, "must be > 0"),
-            ("lead_in_chord_mm", self.lead_in_chord_mm, self.lead_in_chord_mm > 0, "must be > 0"),
+            ("max_chord_mm", self.max_chord_mm, self.max_chord_mm is None or self.max_chord_mm > 0, "must be > 0"),
+            ("lead_in_chord_mm", self.lead_in_chord_mm, self.lead_in_chord_mm is None or self.lead_in_chord_mm > 0,
+             "must be > 0"),
             ("lead_in_turns", self.lead_in_turns, self.lead_in_turns >= 0, "must be >= 0"),
             ("imperfection_sigma_mm", self.imperfection_sigma_mm, self.imperfection_sigma_mm >= 0, "must be >= 0"),
         ]
@@ -184,11 +216,14 @@ class ThreadSpec:
                 f"{self.pitch_mm} mm and depth {depth:.3f} mm",
             )
         # Centre-line sag of a chord must stay small against the radial engagement.
-        for name in ("max_chord_mm", "lead_in_chord_mm"):
-            if getattr(self, name) > 0.5 * self.ridge_radius_mm:
+        for name, chord in (("max_chord_mm", self.body_chord_mm), ("lead_in_chord_mm", self.lead_in_chord)):
+            if chord > 0.5 * self.ridge_radius_mm:
                 raise ThreadSpecError(
-                    name, getattr(self, name), f"must be <= half the ridge radius ({0.5 * self.ridge_radius_mm:.2f} mm)"
+                    name, chord, f"must be <= half the ridge radius ({0.5 * self.ridge_radius_mm:.2f} mm)"
                 )
+        if self.lead_in_chord > self.body_chord_mm:
+            raise ThreadSpecError("lead_in_chord_mm", self.lead_in_chord,
+                                  f"must be <= max_chord_mm ({self.body_chord_mm:g} mm): the lead-in is cut finer")
 
     def nodes_m(self, start: int, lead_in: Literal["start", "end"] = "start") -> np.ndarray:
         """Capsule end points (N+1, 3) in metres of one start, in the thread frame.

@@ -178,13 +178,11 @@ def test_a_misplaced_socket_makes_the_bulb_tree_fail_rather_than_lie(tmp_path):
     code, _, err = run_cli("run", TREES / "bulb_insertion.yaml", "--out", out, "--quiet",
                            "--set", "world.socket.offset_mm=[1.0,0]", "--set", "world.socket.tilt_deg=1")
     s = RunDir(code, "", err, out).summary
-    # The tree has no centring: its screw-in starts on the line the tool was brought to, 1 mm
-    # off the socket's axis. The bulb follows the socket's thread and drags the tool with it; the
-    # screw-in sees that drift and fails, naming it, whether or not the bulb went on straight
-    # (with the 6 mm chord it threads, 0.46 mm off axis; with 3 mm it ended 2.06 mm off).
+    # The bulb ends off the socket's axis; the screw-in saw its own drift and failed, naming it.
+    assert s["ground_truth"]["part_lateral_mm"] > s["ground_truth"]["lateral_tolerance_mm"]
     assert code == 1 and s["status"] == "FAILURE" and s["failure"]["leaf"] == "EngageTurns"
     assert s["failure"]["limit"] == "engagement" and s["failure"]["reason"].startswith("off axis")
-    assert not s["true_success"]
+    assert s["outcome"] != "threaded" and not s["true_success"]
 
 
 def test_a_fault_in_the_screw_in_ends_with_the_arm_backed_off_and_logged(tmp_path):

@@ -138,7 +138,7 @@ def test_a_second_try_with_another_side_of_the_thread_leading_gives_the_tilt():
     # other way, this draw's deeper probe 5 lands and that round goes on shallower: 5 more).
     rounds = [kw["round"] for name, kw in events if name == "probe"]
     once = [r for r in (1, 2, 3) for _ in range(6)]
-    assert rounds[:36] == once * 2 and set(rounds[36:]) <= {3}
+    assert rounds[:36] == once * 2 and rounds[36:] == [3] * 5
     assert centring.result["facing_deg"] == 180.0
     # The lean found against the drawn one (evaluation only).
     found = np.array([centring.result["tilt_x_deg"], centring.result["tilt_y_deg"]])

@@ -17,16 +17,17 @@ from bt_insert.benchmarks.procedures import bulb_backspin
 from bt_insert.sensing.analysis import analyze
 from bt_insert.sensing.cue import CueDetectorConfig
 from bt_insert.sim import contact
-from bt_insert.world.threads import ThreadSpec
 
 FULL_NOSLIP = 10  # the setting every measurement before the noslip budget was made with
-FULL_CHORD_MM = 3.0  # the chord every measurement before the speed work was made with
+# The cut every measurement before the speed work was made with: 3 mm chords all along (the
+# nodes of then, to the bit; the root sits 0.08 mm further in, from the chords' sag).
+FULL_CUT = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}
 
 
-def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, chord_mm: float) -> dict:
+def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, cut: dict) -> dict:
     with monkeypatch.context() as patch:
         patch.setitem(contact.GRASP_OPTIONS, "noslip_iterations", noslip)
-        run = bulb_backspin("locking_adapter", 4.0, thread={"preset": "e27", "max_chord_mm": chord_mm})
+        run = bulb_backspin("locking_adapter", 4.0, thread={"preset": "e27", **cut})
     log = run.log
     sel = log["t"] >= run.marks["backspin"]
     cfg = CueDetectorConfig(starts=run.cell.thread.starts, press_setpoint_n=10.0)
@@ -42,15 +43,15 @@ def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, chord_mm: float) -> di
 
 
 def test_the_fast_model_keeps_the_clicks_and_the_grasp_of_the_full_one(monkeypatch):
-    fast = _clicks(monkeypatch, contact.GRASP_OPTIONS["noslip_iterations"], ThreadSpec.max_chord_mm)
-    full = _clicks(monkeypatch, FULL_NOSLIP, FULL_CHORD_MM)
+    fast = _clicks(monkeypatch, contact.GRASP_OPTIONS["noslip_iterations"], {})
+    full = _clicks(monkeypatch, FULL_NOSLIP, FULL_CUT)
     print("fast", fast, "\nfull", full)
     # The comparison really ran two models: fewer iterations, fewer capsules (102 against 148:
     # the lead-in turn of each ridge is cut as finely as the full model's).
     assert fast["noslip"] < full["noslip"] == FULL_NOSLIP
     assert fast["thread_geoms"] < 0.75 * full["thread_geoms"]
     assert fast["spikes"] == full["spikes"] == 4  # one click per turn, both models
-    # Measured 30.8–32.1 N against 29.8–32.3 N: the issue's band is ±20 % of the full model's.
+    # Measured 30.8–32.1 N against 30.2–33.3 N: the issue's band is ±20 % of the full model's.
     assert np.mean(fast["amplitudes_n"]) == pytest.approx(np.mean(full["amplitudes_n"]), rel=0.2)
     assert min(fast["drops_m"]) >= 2e-3 and min(full["drops_m"]) >= 2e-3
     assert fast["background_n"] < 2.5  # well under the detector's re-arm level between clicks

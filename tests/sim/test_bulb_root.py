@@ -12,15 +12,15 @@ from bt_insert.sim.parts import (BULB_RIDGE_Z0_M, ROOT_CAPSULE_RADIUS_M, ROOT_CA
 from bt_insert.sim.thread import thread_preset
 
 
-def _root_contacts(offset_mm: float) -> int:
-    """Contacts of the bulb's root with the socket, the bulb sunk two leads into it, *offset_mm* off its axis."""
+def _root_contacts(offset_mm: float, leads: float = 2.0) -> int:
+    """Contacts of the bulb's root with the socket, the bulb sunk *leads* into it, *offset_mm* off its axis."""
     pair = thread_preset("e27")
     spec = mujoco.MjSpec()
     add_socket(spec.worldbody, pair)
     # Bulb tip two leads below the socket's mouth: its root (from its ridge's second turn up) faces
-    # the socket's top turn and a half.
+    # the socket's top turn (the lead-in, cut at 3 mm) and a half; deeper, the 6 mm chords past it.
     mouth_m = SOCKET_RIDGE_Z0_M + pair.fixed.length_mm * 1e-3
-    tip_z = mouth_m - 2 * pair.fixed.lead_mm * 1e-3
+    tip_z = mouth_m - leads * pair.fixed.lead_mm * 1e-3
     add_bulb(spec.worldbody, pair, pos_m=[offset_mm * 1e-3, 0.0, tip_z])
     model = spec.compile()
     data = mujoco.MjData(model)
@@ -51,6 +51,14 @@ def test_the_root_is_a_ring_the_play_inside_the_sockets_crest():
 
 @pytest.mark.parametrize("offset_mm, touching", [(0.0, False), (0.2, False), (0.6, True), (1.5, True)])
 def test_the_sockets_crest_meets_the_root_only_past_the_play(offset_mm, touching):
-    # 0.3 mm of play: a part threaded on one side (past half the crests' 1.1 mm overlap, 0.55 mm)
-    # has its root against the crest on the other.
+    # 0.3 mm of play at the lead-in: a part threaded on one side (past half the crests' 1.1 mm
+    # overlap, 0.55 mm) has its root against the crest on the other.
     assert (_root_contacts(offset_mm) > 0) == touching
+
+
+@pytest.mark.parametrize("leads", [2.0, 2.5, 3.0, 3.5])
+def test_a_coaxial_bulb_never_touches_its_root_however_deep(leads):
+    # Past the lead-in the socket's 6 mm chords sag 0.33 mm against the lead-in's 0.08: the play
+    # there is 0.055 mm (ROOT_MIN_PLAY_M is the least any cut may leave), still none on the axis.
+    assert _root_contacts(0.0, leads) == 0
+    assert _root_contacts(0.6, leads) > 0

@@ -10,7 +10,7 @@ import pytest
 from bt_insert.exceptions import ThreadSpecError, UnknownChoiceError
 from bt_insert.sim.contact import BIT_THREAD_FIXED, BIT_THREAD_MOVING, THREAD_CONTACT
 from bt_insert.backends.drill.rig import DrillRig, build_rig_spec
-from bt_insert.sim.thread import PRESETS, ThreadSpec, add_ridges, thread_preset
+from bt_insert.sim.thread import PRESETS, ThreadPair, ThreadSpec, add_ridges, thread_preset
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -58,11 +58,11 @@ def test_large_diameters_get_more_segments_not_longer_chords():
     n_small, n_large = len(small.nodes_m(0)), len(large.nodes_m(0))
     assert n_large > 1.8 * n_small
     chords = np.linalg.norm(np.diff(large.nodes_m(0), axis=0), axis=1)
-    assert chords.max() <= large.max_chord_mm * 1e-3 + 1e-12
+    assert chords.max() <= large.body_chord_mm * 1e-3 + 1e-12
     # The lead-in (the first turn from the leading end) is cut finer, at its own chord.
     turn_len = np.hypot(2 * np.pi * large.ridge_radius_mm, large.lead_mm) * 1e-3
-    n_lead = int(np.ceil(large.lead_in_turns * turn_len / (large.lead_in_chord_mm * 1e-3)))
-    assert chords[:n_lead].max() <= large.lead_in_chord_mm * 1e-3 + 1e-12 < chords[n_lead:].min()
+    n_lead = int(np.ceil(large.lead_in_turns * turn_len / (large.lead_in_chord * 1e-3)))
+    assert chords[:n_lead].max() <= large.lead_in_chord * 1e-3 + 1e-12 < chords[n_lead:].min()
 
 
 def test_the_lead_in_is_at_the_end_asked_and_the_same_helix_either_way():
@@ -74,9 +74,10 @@ def test_the_lead_in_is_at_the_end_asked_and_the_same_helix_either_way():
     c_end = np.linalg.norm(np.diff(end, axis=0), axis=1)
     np.testing.assert_allclose(c_start, c_end[::-1], atol=1e-12)  # the chords mirrored
     assert c_start[0] < c_start[-1] and c_end[-1] < c_end[0]
-    # All on the helix: radius and the height's lead per turn.
+    # All on the helix: its radius, and the height a lead per turn.
     r = np.hypot(end[:, 0], end[:, 1])
     np.testing.assert_allclose(r, spec.ridge_radius_mm * 1e-3, atol=1e-12)
+    np.testing.assert_allclose(end[:, 2], spec.segment_turns("end") * spec.lead_mm * 1e-3, atol=1e-12)
     # Uniform when the lead-in is off.
     flat = dataclasses.replace(spec, lead_in_turns=0.0)
     chords = np.linalg.norm(np.diff(flat.nodes_m(0), axis=0), axis=1)
@@ -157,3 +158,27 @@ def test_smooth_pair_has_a_land_and_a_rim_instead_of_ridges():
     assert lands and rims
     tops = {round(model.geom_pos[model.geom(n).id, 2] + model.geom_size[model.geom(n).id, 2], 12) for n in lands}
     assert len(tops) == 1  # one flat annulus: every box top at the same height
+
+
+@pytest.mark.parametrize("turns, lead_in_turns", [(3.0, 2.9999999), (3.0, 1e-12), (0.30000000000000004, 0.3),
+                                                  (3.0, 3.0), (3.0, 5.0)])
+def test_a_lead_in_near_the_ends_leaves_no_capsule_too_short_to_build(turns, lead_in_turns):
+    spec = dataclasses.replace(thread_preset("e27").fixed, turns=turns, lead_in_turns=lead_in_turns)
+    for end in ("start", "end"):
+        s = spec.segment_turns(end)
+        assert s[0] == 0.0 and s[-1] == pytest.approx(turns)
+        turn_len = math.hypot(2 * math.pi * spec.ridge_radius_mm, spec.lead_mm)
+        assert np.diff(s).min() * turn_len >= 0.1 * spec.lead_in_chord  # no sliver
+    body = mujoco.MjSpec().worldbody.add_body()
+    add_ridges(body, ThreadPair("t", spec, dataclasses.replace(thread_preset("e27").moving)), "fixed")
+
+
+def test_the_default_cut_fits_a_thread_smaller_than_its_chords_and_a_set_one_is_checked():
+    small = thread_preset("e27", major_diameter_mm=20.0, minor_diameter_mm=18.6, crest_radius_mm=0.6).fixed
+    assert small.body_chord_mm == pytest.approx(0.5 * small.ridge_radius_mm)  # defaulted: it fits
+    assert small.body_chord_mm < 6.0
+    assert small.lead_in_chord == 3.0
+    with pytest.raises(ThreadSpecError, match="half the ridge radius"):
+        thread_preset("e27", major_diameter_mm=20.0, minor_diameter_mm=18.6, crest_radius_mm=0.6, max_chord_mm=6.0)
+    with pytest.raises(ThreadSpecError, match="lead_in_chord_mm.*cut finer"):
+        thread_preset("e27", max_chord_mm=3.0, lead_in_chord_mm=4.0)
