@@ -29,10 +29,13 @@ from ..tree import load_tree
 RIG_TREE = "backspin_rig.yaml"
 
 
+#: The fast cut, a speed lever (not shipped): 6 mm chords past a 3 mm lead-in turn.
+FAST_CUT = {"max_chord_mm": 6.0, "lead_in_turns": 1.0, "lead_in_chord_mm": 3.0}
+
+
 def _in_contact_rig(world: dict, preset: str, chord_mm: float | None):
-    # chord_mm: every capsule that long (the lead-in too); None: the shipped cut, 3 mm over each
-    # ridge's leading turn and 6 mm past it.
-    cut = {} if chord_mm is None else {"max_chord_mm": chord_mm, "lead_in_chord_mm": chord_mm}
+    # chord_mm: every capsule that long (the shipped cut is 3 mm); None: the fast cut.
+    cut = FAST_CUT if chord_mm is None else {"max_chord_mm": chord_mm, "lead_in_turns": 0.0}
     spec = world_from_dict({**world, "thread": {"preset": preset, **cut}})
     rig = build_backend(spec)
     ctx = SkillContext.attach(rig)
@@ -57,7 +60,8 @@ def bench_physics(world: dict, preset: str, chord_mm: float | None, steps: int, 
     n_thread = sum(1 for i in range(m.ngeom) if m.geom_contype[i] & 0b110)
     step, tick = statistics.median(step_us), statistics.median(tick_us)
     return {
-        "preset": preset, "max_chord_mm": thread.body_chord_mm, "lead_in_chord_mm": thread.lead_in_chord,
+        "preset": preset, "max_chord_mm": thread.body_chord_mm,
+        "lead_in_chord_mm": thread.lead_in_chord if thread.lead_in_turns > 0 else thread.body_chord_mm,
         "thread_geoms": n_thread, "contacts": int(d.ncon),
         "mj_step_us": round(step, 1), "tick_us": round(tick, 1),
         "rtf_physics": round(1e6 * m.opt.timestep / step, 1), "rtf_tick": round(1e6 * rig.control_period_s / tick, 1),
@@ -97,7 +101,7 @@ def bench_detector(n: int = 200_000, repeats: int = 5) -> dict:
 def run(root: str | Path | None = None, steps: int = 3000) -> dict:
     world = load_tree(tree_path(root, RIG_TREE)).world
     rows = [bench_physics(world, p, c, steps) for p in ("e27", "m50x3", "m55x4", "smooth")
-            for c in (None, 1.5, 3.0, 6.0) if not (c == 6.0 and p == "smooth")]
+            for c in (1.5, 3.0, 6.0, None) if not (c in (6.0, None) and p == "smooth")]
     return {"physics": rows, "detector": bench_detector()}
 
 

@@ -96,18 +96,15 @@ GLOBAL_OPTIONS = {
 #   10: 0.02° / 0.29°   7: 0.03° / 0.29°   6: 0.10° / 0.28°   5: 0.07° / 0.26°   4: 0.16° / 0.38°
 #    3: 2.15° / 2.34° (slips)   2: 0.35° / 0.55°   1: 0.59° / 0.75°   (not monotonic below 4)
 # At 5 the clicks are those of 10 (4 of 4, filtered 30.5–32.8 N against 30.2–32.6 N, drops
-# 2.5–3.2 mm) and the bulb insertion ends the same.
-# With the 6 mm thread chord (world/threads.py: half the capsules of 3 mm past each ridge's
-# lead-in turn) the same four back-spin turns give, net / peak-to-peak twist and the clicks'
-# filtered amplitudes (uniform 6 mm chords, scratch):
-#    5: 0.67° / 0.84°, 29.3–31.2 N   2: 0.65° / 0.73°, 29.7–32.2 N   1: 0.14° / 0.31°, 32.1–33.2 N
-# (the 3 mm chord with 10: 0.14° / 0.40°, 30.2–32.9 N). Each iteration costs ≈ 10 µs per
-# simulated ms over the nominal episode (MuJoCo timers, scratch: 94 µs of physics at 1, 107 at 2,
-# 114 at 3, 128 at 5). 2, not 1: under the centring's sideways probes one iteration lets the bulb
-# tilt in the fingers (1.1° against the socket's axis after finding a 2° tilt,
-# tests/cell/test_centring_tilt.py; 2 and more keep it under 0.8°). A looser noslip_tolerance
-# (1e-4, ending the pass early) cost as much as 2 iterations and moved more of the centring tests.
-# tests/cell/test_fast_model_*.py compare this model with the full one (3 mm chord, 10 iterations).
+# 2.5–3.2 mm) and the bulb insertion ends the same; tests/cell/test_noslip_budget_*.py compare.
+# The fast cut of the thread (6 mm chords past a 3 mm lead-in turn, world/threads.py) was
+# measured with 2 iterations (00e0bc7, not shipped): 107 µs of physics per simulated ms against
+# 128 at 5 (MuJoCo timers, scratch), 5.35× real time in all. It kept the back-spin clicks and the
+# grasp over four turns (0.51° / 0.70°), but under the centring's sideways probes the grasp gave
+# (a circle 0.76 mm off on one `bench misaligned` case), and the misalignment campaign's cue tree
+# reported SUCCESS on a bulb 0.62 mm off the socket's axis (trial 164; with 5 iterations the same
+# draw fails its drift check): so 5 stays. Each iteration costs ≈ 10 µs per simulated ms there,
+# the pass's projection ≈ 20 more; at 1 the probes tilt the bulb 1.1° in the fingers.
 # Tried and left out, for speed: no noslip while the bulb is screwed in (the pass sweeps every
 # thread contact, ≈ 100 once engaged). In a scratch profile it halved the nominal episode's physics
 # (216 → 114 µs per simulated ms; a screw-in step ≈ 190 µs instead of 400–590) and the grasp still
@@ -116,6 +113,6 @@ GLOBAL_OPTIONS = {
 # SUCCESS with the bulb 2.06 mm off axis where the drift check had caught it at 0.80 mm
 # (tests/campaign/test_outcomes.py::test_a_misplaced_socket_makes_the_bulb_tree_fail_rather_than_lie).
 GRASP_OPTIONS = {
-    "noslip_iterations": 2,  # only while the fingers are closed (the backend switches it)
+    "noslip_iterations": 5,  # only while the fingers are closed (the backend switches it)
     "impratio": 5.0,
 }

@@ -41,8 +41,8 @@ SOCKET_RIDGE_Z0_M = 0.004  # socket floor to the start of its ridge
 BULB_RIDGE_Z0_M = 0.003  # bulb tip to the start of its ridge
 BULB_CAP_LENGTH_M = 0.025
 # The cap's root, the body of the cap between its ridge turns: a ring of vertical capsules that
-# stops the mate's crest ROOT_CLEARANCE_M short of it at the lead-in's chord (the thread's radial
-# play, less past the lead-in where the coarser chords sag closer; the ridges'
+# stops the mate's crest ROOT_CLEARANCE_M short of it (the thread's radial play; with the fast
+# cut, at the lead-in's chord and less past it, where the coarser chords sag closer; the ridges'
 # axial play is 0.3 mm too). Without it the part had nothing behind its ridge: 1-2 mm off its
 # mate's axis it screwed in on one side, its ridge sliding radially past the socket's, and the
 # cue tree reported 30 of 100 such bulbs threaded (misalignment campaign, 422442a). 48 capsules
@@ -175,12 +175,12 @@ def _add_root(body, pair: ThreadPair, name: str, *, friction: float | None) -> N
         return
     fixed, rc = pair.fixed, ROOT_CAPSULE_RADIUS_M
     if pair.moving.kind == "external":  # inside the mate's crest: the capsules' outer edge on the root
-        # The play is from the mate's crest where its capsules' middles come nearest, at the
-        # lead-in's chord: the root of a model cut at that chord all along. The coarser chords
-        # past the lead-in come closer (0.055 mm of play for the e27 at 6 mm), and centre the part
-        # as the finer ones' flanks do (tests/cell/test_fast_model_insertion.py); never closer
-        # than ROOT_MIN_PLAY_M, whatever the cut (a root pressed into the crest of a coaxial part).
-        sag_mm = max(fixed.lead_in_sag_mm, fixed.chord_sag_mm - (ROOT_CLEARANCE_M - ROOT_MIN_PLAY_M) * 1e3)
+        # The play is from the mate's nominal crest (d3582fe). With a lead-in cut (the fast cut)
+        # it is from the crest where the lead-in's capsules' middles come nearest, and the coarser
+        # chords past it come closer (0.055 mm of play for the e27 at 6 mm); never closer than
+        # ROOT_MIN_PLAY_M, whatever the cut (a root pressed into the crest of a coaxial part).
+        sag_mm = fixed.lead_in_sag_mm if fixed.lead_in_turns > 0 else 0.0
+        sag_mm = max(sag_mm, fixed.chord_sag_mm - (ROOT_CLEARANCE_M - ROOT_MIN_PLAY_M) * 1e3)
         ring = (fixed.ridge_radius_mm - sag_mm - fixed.crest_radius_mm) * 1e-3 - ROOT_CLEARANCE_M - rc
     else:  # a nut-like part: the root is outside the mate's crest
         ring = (fixed.ridge_radius_mm + fixed.crest_radius_mm) * 1e-3 + ROOT_CLEARANCE_M + rc

@@ -71,11 +71,7 @@ def test_a_deeper_round_that_lands_on_the_thread_goes_on_shallower_or_gives_no_t
     from bt_insert.benchmarks.procedures import grasp_bulb, ok
     from bt_insert.skills import CenterOnSocket, MoveTo
 
-    # The bulb turned 60° in the gripper: its deeper probe 0 lands, and the shallower round's
-    # contacts lie off a circle (at 120° it lands and the shallower round gives the tilt; at 0°,
-    # 180°, 240° and 300° nothing lands).
-    run = make_cell(socket={"offset_mm": [-0.1, 0.2], "tilt_deg": 2.0, "tilt_dir_deg": 69.4, "yaw_deg": 300.0},
-                    bulb={"yaw_deg": 60.0})
+    run = make_cell(socket={"offset_mm": [-0.1, 0.2], "tilt_deg": 2.0, "tilt_dir_deg": 69.4, "yaw_deg": 300.0})
     grasp_bulb(run)
     ok(run, MoveTo(run.cell.named_targets()["socket.approach"]))
     events = []
@@ -134,17 +130,15 @@ def test_a_second_try_with_another_side_of_the_thread_leading_gives_the_tilt():
     refaced = [kw for name, kw in events if name == "tilt_probe_refaced"]
     assert len(refaced) == 1, refaced
     assert refaced[0]["reason"].startswith("the deeper round's contacts lie off a circle"), refaced
-    # Every round again, from the start: 2 regular rounds and the deeper one, twice (facing the
-    # other way, this draw's deeper probe 5 lands and that round goes on shallower: 5 more).
-    rounds = [kw["round"] for name, kw in events if name == "probe"]
-    once = [r for r in (1, 2, 3) for _ in range(6)]
-    assert rounds[:36] == once * 2 and rounds[36:] == [3] * 5
+    # Every round again, from the start: 2 regular rounds and the deeper one, twice.
+    probes = [kw for name, kw in events if name == "probe"]
+    assert [kw["round"] for kw in probes] == [r for r in (1, 2, 3) for _ in range(6)] * 2
     assert centring.result["facing_deg"] == 180.0
     # The lean found against the drawn one (evaluation only).
     found = np.array([centring.result["tilt_x_deg"], centring.result["tilt_y_deg"]])
     true_lean = np.array(lean_deg(tilt_deg, tilt_dir_deg))
-    # measured (-1.11, 0.76) against (-0.84, 1.59): 0.87° off (without the second try, none)
-    assert float(np.linalg.norm(found - true_lean)) < 1.0, (found, true_lean)
+    # measured (-1.09, 1.10) against (-0.84, 1.59): 0.55° off (without the second try, none)
+    assert float(np.linalg.norm(found - true_lean)) < 0.75, (found, true_lean)
     assert "socket_axis" in run.ctx.knowledge
 
 

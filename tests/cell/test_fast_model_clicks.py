@@ -1,11 +1,11 @@
 """The fast model (6 mm thread chords past a 3 mm lead-in, 2 noslip iterations) against the full one.
 
-On the bulb back-spin. The speed of the episode comes from two model settings (issue 11): the
-thread's capsules are 6 mm chords of the helix instead of 3 mm except over each ridge's lead-in
-turn (fewer thread contacts), and the grasp's noslip pass, which is global in MuJoCo and so
-sweeps every thread contact once the bulb is in the socket, runs 2 iterations instead of 10.
-Neither may change the physics the cue comes from: the same clicks, the same drops, the press
-between them, the grasp still locked.
+On the bulb back-spin. A speed lever measured and not shipped (README, Performance): the
+thread's capsules 6 mm chords of the helix instead of 3 mm except over each ridge's lead-in turn
+(fewer thread contacts), and the grasp's noslip pass, which is global in MuJoCo and so sweeps
+every thread contact once the bulb is in the socket, at 2 iterations. It keeps the clicks, the
+drops, the press between them and the grasp over four turns — this test — but not the centring's
+grasp under sideways probes, nor the misalignment campaign's zero false successes.
 """
 
 from __future__ import annotations
@@ -19,9 +19,9 @@ from bt_insert.sensing.cue import CueDetectorConfig
 from bt_insert.sim import contact
 
 FULL_NOSLIP = 10  # the setting every measurement before the noslip budget was made with
-# The cut every measurement before the speed work was made with: 3 mm chords all along (the
-# nodes of then, to the bit; the root sits 0.08 mm further in, from the chords' sag).
-FULL_CUT = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}
+FULL_CUT = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}  # the shipped cut: 3 mm chords all along
+FAST_NOSLIP = 2
+FAST_CUT = {"max_chord_mm": 6.0, "lead_in_turns": 1.0}  # 6 mm past a 3 mm lead-in turn
 
 
 def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, cut: dict) -> dict:
@@ -43,7 +43,7 @@ def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, cut: dict) -> dict:
 
 
 def test_the_fast_model_keeps_the_clicks_and_the_grasp_of_the_full_one(monkeypatch):
-    fast = _clicks(monkeypatch, contact.GRASP_OPTIONS["noslip_iterations"], {})
+    fast = _clicks(monkeypatch, FAST_NOSLIP, FAST_CUT)
     full = _clicks(monkeypatch, FULL_NOSLIP, FULL_CUT)
     print("fast", fast, "\nfull", full)
     # The comparison really ran two models: fewer iterations, fewer capsules (102 against 148:

@@ -1,4 +1,7 @@
-"""The fast model against the full one on the whole bulb insertion (see test_fast_model_clicks.py)."""
+"""The fast model (a speed lever, not shipped) against the full one on the whole bulb insertion.
+
+See test_fast_model_clicks.py.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +13,8 @@ from ..cli_runs import TREES, RunDir, run_cli
 
 FULL_NOSLIP = 10
 FULL_CUT = ("--set", "world.thread.max_chord_mm=3.0", "--set", "world.thread.lead_in_turns=0")  # 3 mm all along
+FAST_NOSLIP = 2
+FAST_CUT = ("--set", "world.thread.max_chord_mm=6.0", "--set", "world.thread.lead_in_turns=1")
 
 
 def _insert(tmp_path, monkeypatch: pytest.MonkeyPatch, noslip: int, *sets: str) -> dict:
@@ -23,7 +28,7 @@ def _insert(tmp_path, monkeypatch: pytest.MonkeyPatch, noslip: int, *sets: str) 
 
 
 def test_the_fast_model_inserts_the_bulb_as_the_full_one_does(tmp_path, monkeypatch):
-    fast = _insert(tmp_path, monkeypatch, contact.GRASP_OPTIONS["noslip_iterations"])
+    fast = _insert(tmp_path, monkeypatch, FAST_NOSLIP, *FAST_CUT)
     full = _insert(tmp_path, monkeypatch, FULL_NOSLIP, *FULL_CUT)
     keys = ("status", "outcome", "cue_time_s", "engaged_turns", "insertion_depth_mm", "max_abs_force_filt_n")
     print({k: (fast[k], full[k]) for k in keys}, fast["ground_truth"], full["ground_truth"])

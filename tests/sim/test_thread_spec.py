@@ -58,15 +58,17 @@ def test_large_diameters_get_more_segments_not_longer_chords():
     n_small, n_large = len(small.nodes_m(0)), len(large.nodes_m(0))
     assert n_large > 1.8 * n_small
     chords = np.linalg.norm(np.diff(large.nodes_m(0), axis=0), axis=1)
-    assert chords.max() <= large.body_chord_mm * 1e-3 + 1e-12
-    # The lead-in (the first turn from the leading end) is cut finer, at its own chord.
+    assert chords.max() <= 3.0e-3 + 1e-12
+    # With a lead-in (the fast cut), the first turn from the leading end is cut finer.
+    large = dataclasses.replace(large, max_chord_mm=6.0, lead_in_turns=1.0)
+    chords = np.linalg.norm(np.diff(large.nodes_m(0), axis=0), axis=1)
     turn_len = np.hypot(2 * np.pi * large.ridge_radius_mm, large.lead_mm) * 1e-3
     n_lead = int(np.ceil(large.lead_in_turns * turn_len / (large.lead_in_chord * 1e-3)))
     assert chords[:n_lead].max() <= large.lead_in_chord * 1e-3 + 1e-12 < chords[n_lead:].min()
 
 
 def test_the_lead_in_is_at_the_end_asked_and_the_same_helix_either_way():
-    spec = thread_preset("e27").fixed
+    spec = thread_preset("e27", max_chord_mm=6.0, lead_in_turns=1.0).fixed
     start, end = spec.nodes_m(0, "start"), spec.nodes_m(0, "end")
     assert len(start) == len(end)
     np.testing.assert_allclose(start[[0, -1]], end[[0, -1]], atol=1e-12)  # same ends of the same helix
@@ -163,7 +165,7 @@ def test_smooth_pair_has_a_land_and_a_rim_instead_of_ridges():
 @pytest.mark.parametrize("turns, lead_in_turns", [(3.0, 2.9999999), (3.0, 1e-12), (0.30000000000000004, 0.3),
                                                   (3.0, 3.0), (3.0, 5.0)])
 def test_a_lead_in_near_the_ends_leaves_no_capsule_too_short_to_build(turns, lead_in_turns):
-    spec = dataclasses.replace(thread_preset("e27").fixed, turns=turns, lead_in_turns=lead_in_turns)
+    spec = dataclasses.replace(thread_preset("e27").fixed, turns=turns, lead_in_turns=lead_in_turns, max_chord_mm=6.0)
     for end in ("start", "end"):
         s = spec.segment_turns(end)
         assert s[0] == 0.0 and s[-1] == pytest.approx(turns)
@@ -174,11 +176,11 @@ def test_a_lead_in_near_the_ends_leaves_no_capsule_too_short_to_build(turns, lea
 
 
 def test_the_default_cut_fits_a_thread_smaller_than_its_chords_and_a_set_one_is_checked():
-    small = thread_preset("e27", major_diameter_mm=20.0, minor_diameter_mm=18.6, crest_radius_mm=0.6).fixed
+    # A thread whose ridge radius is under 6 mm: half of it is less than the 3 mm default.
+    small = thread_preset("e27", major_diameter_mm=10.0, minor_diameter_mm=8.6, crest_radius_mm=0.6).fixed
     assert small.body_chord_mm == pytest.approx(0.5 * small.ridge_radius_mm)  # defaulted: it fits
-    assert small.body_chord_mm < 6.0
-    assert small.lead_in_chord == 3.0
+    assert small.body_chord_mm < 3.0 and small.lead_in_chord == small.body_chord_mm
     with pytest.raises(ThreadSpecError, match="half the ridge radius"):
-        thread_preset("e27", major_diameter_mm=20.0, minor_diameter_mm=18.6, crest_radius_mm=0.6, max_chord_mm=6.0)
+        thread_preset("e27", major_diameter_mm=10.0, minor_diameter_mm=8.6, crest_radius_mm=0.6, max_chord_mm=3.0)
     with pytest.raises(ThreadSpecError, match="lead_in_chord_mm.*cut finer"):
         thread_preset("e27", max_chord_mm=3.0, lead_in_chord_mm=4.0)
