@@ -24,13 +24,10 @@ from ..sensing.analysis import analyze
 from ..sensing.cue import CueDetector, CueDetectorConfig, detect_offline
 from ..skills import DescendUntilForce, SkillContext, run_skill
 from ..tree import load_tree
+from ..world.threads import FAST_CUT
 
 #: The rig's world, as the shipped back-spin rig tree describes it (the robot is named there).
 RIG_TREE = "backspin_rig.yaml"
-
-
-#: The fast cut, a speed lever (not shipped): 6 mm chords past a 3 mm lead-in turn.
-FAST_CUT = {"max_chord_mm": 6.0, "lead_in_turns": 1.0, "lead_in_chord_mm": 3.0}
 
 
 def _in_contact_rig(world: dict, preset: str, chord_mm: float | None):

@@ -112,6 +112,9 @@ GLOBAL_OPTIONS = {
 # thread contacts creep, the tool drifts less, and the bulb tree on a socket 1 mm / 1° off ended
 # SUCCESS with the bulb 2.06 mm off axis where the drift check had caught it at 0.80 mm
 # (tests/campaign/test_outcomes.py::test_a_misplaced_socket_makes_the_bulb_tree_fail_rather_than_lie).
+#: The fast model's noslip budget (with ``world.threads.FAST_CUT``; measured above, not shipped).
+FAST_NOSLIP_ITERATIONS = 2
+
 GRASP_OPTIONS = {
     "noslip_iterations": 5,  # only while the fingers are closed (the backend switches it)
     "impratio": 5.0,

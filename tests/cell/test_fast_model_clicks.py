@@ -17,11 +17,10 @@ from bt_insert.benchmarks.procedures import bulb_backspin
 from bt_insert.sensing.analysis import analyze
 from bt_insert.sensing.cue import CueDetectorConfig
 from bt_insert.sim import contact
+from bt_insert.world.threads import FAST_CUT
 
 FULL_NOSLIP = 10  # the setting every measurement before the noslip budget was made with
 FULL_CUT = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}  # the shipped cut: 3 mm chords all along
-FAST_NOSLIP = 2
-FAST_CUT = {"max_chord_mm": 6.0, "lead_in_turns": 1.0}  # 6 mm past a 3 mm lead-in turn
 
 
 def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, cut: dict) -> dict:
@@ -43,7 +42,7 @@ def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, cut: dict) -> dict:
 
 
 def test_the_fast_model_keeps_the_clicks_and_the_grasp_of_the_full_one(monkeypatch):
-    fast = _clicks(monkeypatch, FAST_NOSLIP, FAST_CUT)
+    fast = _clicks(monkeypatch, contact.FAST_NOSLIP_ITERATIONS, dict(FAST_CUT))
     full = _clicks(monkeypatch, FULL_NOSLIP, FULL_CUT)
     print("fast", fast, "\nfull", full)
     # The comparison really ran two models: fewer iterations, fewer capsules (102 against 148:

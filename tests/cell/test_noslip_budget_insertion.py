@@ -9,12 +9,12 @@ from __future__ import annotations
 import pytest
 
 from bt_insert.sim import contact
+from bt_insert.world.threads import FAST_CUT
 
 from ..cli_runs import TREES, RunDir, run_cli
 
 FULL_NOSLIP = 10
-FAST_NOSLIP = 2
-FAST_CUT = ("--set", "world.thread.max_chord_mm=6.0", "--set", "world.thread.lead_in_turns=1")
+FAST_SETS = tuple(arg for key, value in FAST_CUT.items() for arg in ("--set", f"world.thread.{key}={value}"))
 
 
 def _insert(tmp_path, monkeypatch: pytest.MonkeyPatch, noslip: int, *sets: str) -> dict:
@@ -53,5 +53,5 @@ def test_the_cheaper_noslip_inserts_the_bulb_as_the_full_one_does(tmp_path, monk
 def test_the_fast_model_inserts_the_bulb_as_the_full_one_does(tmp_path, monkeypatch):
     # Measured: cue 17.078 s against 16.970 s; 0.14 mm / 0.14° off the socket's axis against
     # 0.18 mm / 0.25° (the coarser chords past the lead-in meet the bulb's root).
-    fast = _insert(tmp_path, monkeypatch, FAST_NOSLIP, *FAST_CUT)
+    fast = _insert(tmp_path, monkeypatch, contact.FAST_NOSLIP_ITERATIONS, *FAST_SETS)
     _inserts_alike(fast, _insert(tmp_path, monkeypatch, FULL_NOSLIP), lateral_mm=0.25, tilt_deg=0.3)

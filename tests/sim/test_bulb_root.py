@@ -10,6 +10,7 @@ from bt_insert.sim.contact import BIT_THREAD_FIXED
 from bt_insert.sim.parts import (BULB_RIDGE_Z0_M, ROOT_CAPSULE_RADIUS_M, ROOT_CAPSULES, ROOT_CLEARANCE_M,
                                  SOCKET_RIDGE_Z0_M, add_bulb, add_socket)
 from bt_insert.sim.thread import thread_preset
+from bt_insert.world.threads import FAST_CUT
 
 
 def _root_contacts(offset_mm: float, leads: float = 2.0, **cut) -> int:
@@ -55,7 +56,7 @@ def test_the_sockets_crest_meets_the_root_only_past_the_play(offset_mm, touching
     assert (_root_contacts(offset_mm) > 0) == touching
 
 
-@pytest.mark.parametrize("cut", [{}, {"max_chord_mm": 6.0, "lead_in_turns": 1.0}], ids=["shipped", "fast"])
+@pytest.mark.parametrize("cut", [{}, dict(FAST_CUT)], ids=["shipped", "fast"])
 @pytest.mark.parametrize("leads", [2.0, 2.5, 3.0, 3.5])
 def test_a_coaxial_bulb_never_touches_its_root_however_deep(leads, cut):
     # The fast cut: past the lead-in the socket's 6 mm chords sag 0.33 mm against the lead-in's

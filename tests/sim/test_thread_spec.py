@@ -11,6 +11,7 @@ from bt_insert.exceptions import ThreadSpecError, UnknownChoiceError
 from bt_insert.sim.contact import BIT_THREAD_FIXED, BIT_THREAD_MOVING, THREAD_CONTACT
 from bt_insert.backends.drill.rig import DrillRig, build_rig_spec
 from bt_insert.sim.thread import PRESETS, ThreadPair, ThreadSpec, add_ridges, thread_preset
+from bt_insert.world.threads import FAST_CUT
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -60,7 +61,7 @@ def test_large_diameters_get_more_segments_not_longer_chords():
     chords = np.linalg.norm(np.diff(large.nodes_m(0), axis=0), axis=1)
     assert chords.max() <= 3.0e-3 + 1e-12
     # With a lead-in (the fast cut), the first turn from the leading end is cut finer.
-    large = dataclasses.replace(large, max_chord_mm=6.0, lead_in_turns=1.0)
+    large = dataclasses.replace(large, **FAST_CUT)
     chords = np.linalg.norm(np.diff(large.nodes_m(0), axis=0), axis=1)
     turn_len = np.hypot(2 * np.pi * large.ridge_radius_mm, large.lead_mm) * 1e-3
     n_lead = int(np.ceil(large.lead_in_turns * turn_len / (large.lead_in_chord * 1e-3)))
@@ -68,7 +69,7 @@ def test_large_diameters_get_more_segments_not_longer_chords():
 
 
 def test_the_lead_in_is_at_the_end_asked_and_the_same_helix_either_way():
-    spec = thread_preset("e27", max_chord_mm=6.0, lead_in_turns=1.0).fixed
+    spec = thread_preset("e27", **FAST_CUT).fixed
     start, end = spec.nodes_m(0, "start"), spec.nodes_m(0, "end")
     assert len(start) == len(end)
     np.testing.assert_allclose(start[[0, -1]], end[[0, -1]], atol=1e-12)  # same ends of the same helix
