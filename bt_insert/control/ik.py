@@ -14,6 +14,10 @@ from ..exceptions import UnknownChoiceError
 from ..robot.pose import Pose
 
 
+#: Quaternion and rotation-vector buffers of :func:`clamp_target` (one process, one caller at a time).
+_CLAMP_SCRATCH = (np.empty(4), np.empty(4), np.empty(4), np.empty(3))
+
+
 def clamp_target(current: Pose, target: Pose, max_lin_m: float, max_ang_rad: float) -> Pose:
     r"""*target*, pulled back towards *current* to lead it by at most the given distances.
 
@@ -37,8 +41,13 @@ def clamp_target(current: Pose, target: Pose, max_lin_m: float, max_ang_rad: flo
     offset = target.pos_m - current.pos_m
     dist = float(np.sqrt(offset @ offset))
     pos = target.pos_m if dist <= max_lin_m else current.pos_m + offset * (max_lin_m / dist)
-    # Relative rotation as a quaternion (MuJoCo's C routines: this runs on every IK call).
-    q_cur, q_tgt, q_rel, omega = np.empty(4), np.empty(4), np.empty(4), np.empty(3)
+    if current.rot.tobytes() == target.rot.tobytes():
+        # Already turned there (a straight move): the relative rotation is the identity, and
+        # the quaternion path below would return target.rot as well (a move tick's common case).
+        return Pose(np.array(pos, dtype=float), target.rot.copy())
+    # Relative rotation as a quaternion (MuJoCo's C routines: this runs on every IK call), in
+    # scratch buffers: allocating five small arrays cost as much as the arithmetic.
+    q_cur, q_tgt, q_rel, omega = _CLAMP_SCRATCH
     mujoco.mju_mat2Quat(q_cur, current.rot.ravel())
     mujoco.mju_mat2Quat(q_tgt, target.rot.ravel())
     mujoco.mju_negQuat(q_rel, q_cur)
@@ -47,7 +56,7 @@ def clamp_target(current: Pose, target: Pose, max_lin_m: float, max_ang_rad: flo
     angle = float(np.sqrt(omega @ omega))
     if angle <= max_ang_rad:
         return Pose(np.array(pos, dtype=float), target.rot.copy())
-    q_step, rot = np.empty(4), np.empty(9)
+    q_step, rot = q_tgt, np.empty(9)  # q_tgt is no longer needed
     mujoco.mju_axisAngle2Quat(q_step, omega / angle, max_ang_rad)
     mujoco.mju_mulQuat(q_step, q_cur, q_step)
     mujoco.mju_quat2Mat(rot, q_step)
@@ -218,7 +227,7 @@ class DiffIK:
         q_next = q_ref + self.solve(q_ref, target, horizon) * horizon
         if q_measured is not None:
             q_meas = np.asarray(q_measured, dtype=float)
-            q_next = np.clip(q_next, q_meas - max_joint_lead_rad, q_meas + max_joint_lead_rad)
+            q_next = np.minimum(np.maximum(q_next, q_meas - max_joint_lead_rad), q_meas + max_joint_lead_rad)
         return q_next
 
     def _solve_qp(self, q: np.ndarray, dt: float) -> np.ndarray:

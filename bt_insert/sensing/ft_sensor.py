@@ -157,7 +157,8 @@ class FTSensor:
         if self._biased and t_s >= self.bias_at_s:
             raw += self.fault_bias
         if self.range_n > 0:
-            np.clip(raw[:3], -self.range_n, self.range_n, out=raw[:3])
+            # np.minimum/np.maximum rather than np.clip: the same numbers at a third of the call cost.
+            np.minimum(np.maximum(raw[:3], -self.range_n, out=raw[:3]), self.range_n, out=raw[:3])
         self._last_raw = raw
         self._last_t_s = t_s
         if self._drift_origin_s is None:
@@ -174,8 +175,9 @@ class FTSensor:
         raw = np.array(raw6, dtype=np.float64)  # a copy: the backend may reuse its buffer
         if raw.shape != (6,):
             raise ValueError(f"F/T reading must have shape (6,), got {raw.shape}")
-        # One cheap test per 1 kHz sample: any NaN/inf makes the sum non-finite.
-        if not math.isfinite(float(raw.sum())):
+        # One cheap test per 1 kHz sample: any NaN/inf makes the sum non-finite (a float sum of
+        # the list: numpy's reduction costs more than the rest of the check on 6 values).
+        if not math.isfinite(sum(raw.tolist())):
             channel = int(np.flatnonzero(~np.isfinite(raw))[0])
             raise SensorFault(CHANNELS[channel], float(raw[channel]), t_s)
         return raw

@@ -70,6 +70,11 @@ class ArmCell(MujocoBackend):
         self._dadr = np.array([m.jnt_dofadr[j] for j in joints])
         self._state_adr = (self._qadr, self._dadr)
         self._act = np.array([m.actuator(n).id for n in description.joints])
+        # The arm's servos as a slice of ctrl when they are consecutive (every robot so far): a
+        # slice assignment costs a third of a fancy-indexed one, 1000 times a simulated second.
+        first = int(self._act[0])
+        self._act_ctrl: slice | np.ndarray = slice(first, first + len(self._act)) \
+            if np.array_equal(self._act, np.arange(first, first + len(self._act))) else self._act
         self._kp = m.actuator_gainprm[self._act, 0].copy()
         self._kv = -m.actuator_biasprm[self._act, 2].copy()
         arm_spec, _ = build_cell_spec(world, description, parts=False)
@@ -86,6 +91,7 @@ class ArmCell(MujocoBackend):
         self._finger_q = [int(m.jnt_qposadr[m.joint(n).id]) for n in ("finger_left", "finger_right")] \
             if self.layout.has_gripper else []
         self._finger_target = 0.0
+        self._finger_written: float | None = None  # what ctrl holds (None: not written yet)
         self._finger_goal = 0.0
         if self.layout.has_gripper:
             self._grasp_site = m.site("grasp_centre").id
@@ -245,7 +251,7 @@ class ArmCell(MujocoBackend):
     def tool_wrench(self, tool: Pose) -> np.ndarray:
         """Contact wrench on the tool, tool frame about its origin, from the base F/T."""
         w = self.last_sample().wrench if self._last is not None else np.zeros(6)
-        if not math.isfinite(float(w.sum())):
+        if not math.isfinite(sum(w.tolist())):  # a float sum of the list: cheaper than numpy's on 6
             return np.zeros(6)
         # The sensor's wrench expressed in the tool frame about the tool origin, negated (the
         # tool receives the opposite). Inlined: this runs every tick.
@@ -267,17 +273,20 @@ class ArmCell(MujocoBackend):
         if self.mode == "back_off" and not ctl.backing_off:
             self.mode = "hold"
         self._write_servos(cmd.q_ref, cmd.dq_ref, cmd.tau_ff)
-        if self._fingers:
+        if self._fingers and (self._finger_target != self._finger_goal or self._finger_written is None):
             step = self.params.gripper_speed_m_s * self.control_period_s
             self._finger_target += min(max(self._finger_goal - self._finger_target, -step), step)
+        if self._fingers and self._finger_target != self._finger_written:
+            # Written only when it changes: the fingers hold one set-point most of a run.
             for a in self._fingers:
                 d.ctrl[a] = self._finger_target
+            self._finger_written = self._finger_target
 
     def _write_servos(self, q_ref: np.ndarray, dq_ref: np.ndarray, tau_ff: np.ndarray) -> None:
         # The servos damp absolute joint speed (bias −kv·q̇): feeding kv·q̇_ref forward through
         # the set-point turns that into kv·(q̇_ref − q̇), so a spinning or moving arm does not lag
         # its reference by kv·q̇/kp (6° on the wrist at 60°/s).
-        self.data.ctrl[self._act] = q_ref + (tau_ff + self._kv * dq_ref) / self._kp
+        self.data.ctrl[self._act_ctrl] = q_ref + (tau_ff + self._kv * dq_ref) / self._kp
 
     @property
     def backing_off(self) -> bool:

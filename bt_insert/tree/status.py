@@ -52,11 +52,15 @@ class StatusRecorder(py_trees.visitors.VisitorBase):
         self.notes: dict[uuid.UUID, str] = {}
         self.changed = False
         self._root: py_trees.behaviour.Behaviour | None = None
+        self._behaviours: list[py_trees.behaviour.Behaviour] = []
 
     def attach(self, root: py_trees.behaviour.Behaviour) -> None:
         """Know the whole tree (for the post-tick walk); every behaviour starts INVALID."""
         self._root = root
-        self.known = {b.id: b.status for b in root.iterate()}
+        # The tree's behaviours, walked after every tick: listed once (py_trees' iterate() is a
+        # recursive generator, and a loaded tree does not change its shape while it runs).
+        self._behaviours = list(root.iterate())
+        self.known = {b.id: b.status for b in self._behaviours}
 
     def initialise(self) -> None:
         self.visited = {}
@@ -71,7 +75,7 @@ class StatusRecorder(py_trees.visitors.VisitorBase):
             return
         previous = self.shown
         self.shown, self.notes = {}, {}
-        for behaviour in self._root.iterate():
+        for behaviour in self._behaviours:
             live = behaviour.status
             self._note(behaviour, live)
             ticked = self.visited.get(behaviour.id)
