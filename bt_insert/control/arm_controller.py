@@ -111,6 +111,7 @@ class ArmController:
         n = d.dof
         self._zero = np.zeros(n)
         self._step_limit = self.arm.velocity_limits_rad_s * self.dt_s
+        self._neg_step_limit = -self._step_limit
         # A move_to's turn about the tool axis is the wrist's job; asked faster than the wrist
         # can turn (the spin joint's speed limit, e.g. 1.22 rad/s), the QP makes up the rest
         # with the shoulder and elbow, whose servos lag without a feed-forward: the tool wandered
@@ -310,12 +311,12 @@ class ArmController:
                 self._timed_ik(q_from, target, q, timer)
             self._dq_ik = (q_next - q_from) / self._ik_every
         self._tick += 1
-        step = self._step_limit
-        move = np.minimum(np.maximum(dq + self._dq_ik, -step), step)
+        step, neg_step = self._step_limit, self._neg_step_limit
+        move = np.minimum(np.maximum(dq + self._dq_ik, neg_step), step)
         self._q_ref = np.minimum(np.maximum(self._q_ref + move, self.arm.lower_limits_rad), self.arm.upper_limits_rad)
         # Velocity feed-forward from the smooth Jacobian step only: the QP's correction changes
         # every solve, and kv times its jumps would kick the joints.
-        self._dq_ref = np.minimum(np.maximum(dq, -step), step) * (1.0 / dt)
+        self._dq_ref = np.minimum(np.maximum(dq, neg_step), step) * (1.0 / dt)
         self.tau_ff = self.arm.gravity(q)
         return JointCommand(self._q_ref, self._dq_ref, self.tau_ff)
 

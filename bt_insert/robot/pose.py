@@ -54,7 +54,9 @@ def rotation_about(axis: npt.ArrayLike, angle_rad: float) -> np.ndarray:
 def rotation_log(rot: npt.ArrayLike) -> np.ndarray:
     """Rotation vector (axis × angle, rad) of a rotation matrix; the angle is in [0, π]."""
     m = np.asarray(rot, dtype=float)
-    cos = np.clip((np.trace(m) - 1.0) / 2.0, -1.0, 1.0)
+    # The trace and the clip on floats: numpy's calls cost more than the arithmetic, which is the
+    # same (the diagonal summed in order); the move loop takes this log every tick.
+    cos = min(max((float(m[0, 0]) + float(m[1, 1]) + float(m[2, 2]) - 1.0) / 2.0, -1.0), 1.0)
     angle = float(np.arccos(cos))
     vee = np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
     if angle < 1e-9:
@@ -107,8 +109,11 @@ class Pose:
 
     def error_to(self, target: Pose) -> tuple[float, float]:
         """(position error in m, orientation error in rad) from this pose to *target*."""
-        dp = float(np.linalg.norm(target.pos_m - self.pos_m))
-        dr = float(np.linalg.norm(rotation_log(self.rot.T @ target.rot)))
+        # sqrt(x·x) is what np.linalg.norm computes for a vector, without its call overhead.
+        gap = target.pos_m - self.pos_m
+        log = rotation_log(self.rot.T @ target.rot)
+        dp = math.sqrt(float(gap.dot(gap)))
+        dr = math.sqrt(float(log.dot(log)))
         return dp, dr
 
 
