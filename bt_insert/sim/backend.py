@@ -118,6 +118,10 @@ class MujocoBackend:
         self.press_cmd_n = 0.0
         self.spin_cmd_rad_s = 0.0
         self._last: Sample | None = None
+        # state() is asked for several times a tree tick (the skill's fault check, its update,
+        # the leaf's feedback) and builds copies each time: one snapshot per control tick.
+        self._ticks = 0
+        self._state_cache: tuple[tuple[int, str | None], RobotState] | None = None
         self._guard_n: float | None = None
         self._guard_any = False
         self.guard_hit_t_s: float | None = None
@@ -247,6 +251,7 @@ class MujocoBackend:
         clock = time.perf_counter if timer is not None else None
         t0 = t1 = t2 = 0.0
         for _ in range(n):
+            self._ticks += 1
             if self._frozen:
                 # The state itself is invalid: time passes for the caller, the physics cannot.
                 d.time += self.control_period_s
@@ -299,10 +304,14 @@ class MujocoBackend:
         return vel[3:].copy(), vel[:3].copy()
 
     def state(self) -> RobotState:
+        key = (self._ticks, self.fault)
+        cached = self._state_cache
+        if cached is not None and cached[0] == key:
+            return cached[1]
         lin, ang = self._tool_velocity()
         last = self.last_sample()
         qadr, dadr = self._state_adr
-        return RobotState(
+        state = RobotState(
             t_s=self.time_s,
             q=self.data.qpos[qadr].copy(),
             dq=self.data.qvel[dadr].copy(),
@@ -313,6 +322,8 @@ class MujocoBackend:
             gripper_width_m=self.gripper_width_m(),
             fault=self.fault,
         )
+        self._state_cache = (key, state)
+        return state
 
     def gripper_width_m(self) -> float:
         return math.nan
