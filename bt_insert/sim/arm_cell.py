@@ -91,7 +91,6 @@ class ArmCell(MujocoBackend):
         self._finger_q = [int(m.jnt_qposadr[m.joint(n).id]) for n in ("finger_left", "finger_right")] \
             if self.layout.has_gripper else []
         self._finger_target = 0.0
-        self._finger_written: float | None = None  # what ctrl holds (None: not written yet)
         self._finger_goal = 0.0
         if self.layout.has_gripper:
             self._grasp_site = m.site("grasp_centre").id
@@ -273,14 +272,13 @@ class ArmCell(MujocoBackend):
         if self.mode == "back_off" and not ctl.backing_off:
             self.mode = "hold"
         self._write_servos(cmd.q_ref, cmd.dq_ref, cmd.tau_ff)
-        if self._fingers and (self._finger_target != self._finger_goal or self._finger_written is None):
-            step = self.params.gripper_speed_m_s * self.control_period_s
-            self._finger_target += min(max(self._finger_goal - self._finger_target, -step), step)
-        if self._fingers and self._finger_target != self._finger_written:
-            # Written only when it changes: the fingers hold one set-point most of a run.
+        if self._fingers:
+            if self._finger_target != self._finger_goal:  # at the goal the step below adds 0.0
+                step = self.params.gripper_speed_m_s * self.control_period_s
+                self._finger_target += min(max(self._finger_goal - self._finger_target, -step), step)
+            # Written every tick: the viewer's control panel (or a reset) may have changed ctrl.
             for a in self._fingers:
                 d.ctrl[a] = self._finger_target
-            self._finger_written = self._finger_target
 
     def _write_servos(self, q_ref: np.ndarray, dq_ref: np.ndarray, tau_ff: np.ndarray) -> None:
         # The servos damp absolute joint speed (bias −kv·q̇): feeding kv·q̇_ref forward through

@@ -119,7 +119,9 @@ class MujocoBackend:
         self.spin_cmd_rad_s = 0.0
         self._last: Sample | None = None
         # state() is asked for several times a tree tick (the skill's fault check, its update,
-        # the leaf's feedback) and builds copies each time: one snapshot per control tick.
+        # the leaf's feedback) and built copies each time: one snapshot per control tick, shared
+        # by its callers and so read-only. A write to `data` between ticks (a test, the viewer)
+        # shows from the next tick.
         self._ticks = 0
         self._state_cache: tuple[tuple[int, str | None], RobotState] | None = None
         self._guard_n: float | None = None
@@ -322,6 +324,9 @@ class MujocoBackend:
             gripper_width_m=self.gripper_width_m(),
             fault=self.fault,
         )
+        for array in (state.q, state.dq, state.tool_lin_vel_m_s, state.tool_ang_vel_rad_s,
+                      state.tool.pos_m, state.tool.rot):
+            array.setflags(write=False)
         self._state_cache = (key, state)
         return state
 

@@ -98,8 +98,9 @@ GLOBAL_OPTIONS = {
 # On the full model's cut (3 mm chords all along) 5 iterations kept the clicks of 10 (4 of 4,
 # filtered 30.5–32.8 N against 30.2–32.6 N, drops 2.5–3.2 mm) and the bulb insertion's end.
 # The shipped cut (6 mm chords past a 3 mm lead-in turn, world/threads.py) has fewer thread
-# contacts, and there each iteration costs ≈ 9 µs per simulated ms, the pass's projection ≈ 16 more
-# (MuJoCo timers, nominal episode, idle: 64 µs of physics at 0 iterations, 104 at 2, 121 at 4).
+# contacts, and there each iteration costs ≈ 8.5 µs per simulated ms, the pass itself ≈ 22 more
+# (its projection ≈ 16; MuJoCo timers, nominal episode, idle: 64 µs a step at 0 iterations, 104 at
+# 2, 121 at 4).
 # 4, not fewer: at 2 (00e0bc7, 5.35× real time, docs/levers/fast_model/) the back-spin clicks and
 # the grasp over four turns held, but under the centring's sideways probes the grasp gave (a
 # `bench misaligned` circle 0.76 mm off, the bulb cross-threaded) and the misalignment campaign's

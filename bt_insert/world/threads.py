@@ -26,8 +26,8 @@ D_\text{minor})/2` apart radially; the crests fit between turns only if
 Segments are set by a maximum chord length, not a count per turn, so large diameters stay as
 smooth as small ones: 3 mm over each ridge's leading turn, where the click happens, and 6 mm past
 it (at most half the ridge radius on a small thread), see :meth:`ThreadSpec.segment_turns`. The
-full model, every measurement before this cut was made with, is 3 mm all along (:data:`FULL_CUT`);
-``tests/cell/test_model_budget_*.py`` compare the two.
+full model's cut, 3 mm all along (:data:`FULL_CUT`), is what the campaigns before 67171cc were run
+with; ``tests/cell/test_model_budget_*.py`` compare the two.
 
 Example:
     >>> pair = thread_preset("e27")
@@ -54,7 +54,8 @@ Hand = Literal["right", "left"]
 BODY_CHORD_MM = 6.0
 LEAD_IN_CHORD_MM = 3.0
 #: The full model's cut, 3 mm chords all along: what the shipped cut (6 mm past a 3 mm lead-in
-#: turn) is compared with. With ``sim.contact.FULL_NOSLIP_ITERATIONS`` it is the model of a2a9350.
+#: turn) is compared with. With ``sim.contact.FULL_NOSLIP_ITERATIONS`` it is the model of before
+#: the noslip budget (c2e9149); from then to 9def254 the shipped model was this cut with 5.
 FULL_CUT: Mapping[str, float] = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}
 
 

@@ -3,9 +3,10 @@
 The shipped model buys its speed in two places (README, Performance): the thread's capsules are
 6 mm chords of the helix past a 3 mm lead-in turn on each ridge (fewer thread contacts), and the
 grasp's noslip pass, which is global in MuJoCo and so sweeps every thread contact once the bulb
-is in the socket, runs 4 iterations. The full model, every measurement before it was made with,
-is 3 mm chords all along and 10 iterations. The cheaper model must keep the physics the cue comes
-from: the same clicks, the same drops, the press between them, the grasp still locked.
+is in the socket, runs 4 iterations. The full model is 3 mm chords all along and 10 iterations,
+every measurement before the noslip budget (c2e9149; from then to 9def254 the cut was 3 mm with 5
+iterations). The cheaper model must keep the physics the cue comes from: the same clicks, the
+same drops, the press between them, the grasp still locked.
 """
 
 from __future__ import annotations

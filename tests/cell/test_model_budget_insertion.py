@@ -27,6 +27,7 @@ def _insert(tmp_path, monkeypatch: pytest.MonkeyPatch, noslip: int, *sets: str) 
 def test_the_shipped_model_inserts_the_bulb_as_the_full_one_does(tmp_path, monkeypatch):
     shipped = _insert(tmp_path, monkeypatch, contact.GRASP_OPTIONS["noslip_iterations"])
     full = _insert(tmp_path, monkeypatch, contact.FULL_NOSLIP_ITERATIONS, *FULL_SETS)
+    assert shipped["overrides"] == [] and len(full["overrides"]) == len(FULL_CUT)  # two cuts really ran
     keys = ("status", "outcome", "cue_time_s", "engaged_turns", "insertion_depth_mm", "max_abs_force_filt_n")
     print({k: (shipped[k], full[k]) for k in keys}, shipped["ground_truth"], full["ground_truth"])
     assert shipped["outcome"] == full["outcome"] == "threaded" and shipped["true_success"]

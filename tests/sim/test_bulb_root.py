@@ -30,8 +30,9 @@ def _root_contacts(offset_mm: float, leads: float = 2.0, **cut) -> int:
     return sum(1 for a, b in names if "bulb_root" in a or "bulb_root" in b)
 
 
-def test_the_root_is_a_ring_the_play_inside_the_sockets_crest():
-    pair = thread_preset("e27")
+@pytest.mark.parametrize("cut", [{}, dict(FULL_CUT)], ids=["shipped", "full"])
+def test_the_root_is_a_ring_the_play_inside_the_sockets_crest(cut):
+    pair = thread_preset("e27", **cut)
     spec = mujoco.MjSpec()
     add_bulb(spec.worldbody, pair, pos_m=[0, 0, 0])
     model = spec.compile()
@@ -40,8 +41,10 @@ def test_the_root_is_a_ring_the_play_inside_the_sockets_crest():
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     outer = [math.hypot(*data.geom_xpos[i][:2]) + model.geom_size[i][0] for i in roots]
-    # The socket's crest, inside, where it comes nearest at the lead-in's chord: the middle of a capsule.
-    crest = (pair.fixed.ridge_radius_mm - pair.fixed.lead_in_sag_mm - pair.fixed.crest_radius_mm) * 1e-3
+    # The socket's crest, inside, where it comes nearest at the lead-in's chord: the middle of a
+    # capsule; a uniform cut (the full model's): from the nominal crest.
+    sag_mm = pair.fixed.lead_in_sag_mm if pair.fixed.lead_in_turns > 0 else 0.0
+    crest = (pair.fixed.ridge_radius_mm - sag_mm - pair.fixed.crest_radius_mm) * 1e-3
     np.testing.assert_allclose(outer, crest - ROOT_CLEARANCE_M, atol=1e-9)
     # From the ridge's second turn up, and only against the socket's thread.
     bottoms = [data.geom_xpos[i][2] - model.geom_size[i][1] - model.geom_size[i][0] for i in roots]
