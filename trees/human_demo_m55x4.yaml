@@ -48,10 +48,7 @@ params:
 
 world:
   robot: drill
-  # σ is drawn per capsule node, so the node spacing is part of the print model: a node every
-  # 3 mm all along, as these demos were validated with (the shipped cut's 6 mm chords past the
-  # lead-in would halve the imperfection's spatial frequency; the rig is cheap either way).
-  thread: {preset: m55x4, imperfection_sigma_mm: 0.05, max_chord_mm: 3.0, lead_in_turns: 0}
+  thread: {preset: m55x4, imperfection_sigma_mm: 0.05}
   rig:
     axial_mass_kg: 1.5
     tilt_stiffness_nm_rad: 200   # a wrist gives: the hand is more compliant than the rig's stiff holder

@@ -138,7 +138,7 @@ def backspin_test(turns: float = 4.0, preset: str = "e27") -> CellRun:
 def bulb_backspin(pads: str = "locking_adapter", turns: float = 4.0, **world: Any) -> CellRun:
     """Grasp the bulb, press it on the socket and back-spin *turns*; track its slip in the grip.
 
-    *world* overrides the cell's world (``thread={"preset": "e27", "max_chord_mm": 3.0, "lead_in_turns": 0}``).
+    *world* overrides the cell's world (``thread={"preset": "e27", "max_chord_mm": 3.0}``).
     """
     run = make_cell(pads=pads, **world)
     grasp_bulb(run)

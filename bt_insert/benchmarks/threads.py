@@ -24,14 +24,15 @@ from ..sensing.analysis import analyze
 from ..sensing.cue import CueDetector, CueDetectorConfig, detect_offline
 from ..skills import DescendUntilForce, SkillContext, run_skill
 from ..tree import load_tree
+from ..world.threads import FAST_CUT
 
 #: The rig's world, as the shipped back-spin rig tree describes it (the robot is named there).
 RIG_TREE = "backspin_rig.yaml"
 
 
 def _in_contact_rig(world: dict, preset: str, chord_mm: float | None):
-    # chord_mm: every capsule that long (the full model's cut is 3 mm); None: the shipped cut.
-    cut = {} if chord_mm is None else {"max_chord_mm": chord_mm, "lead_in_turns": 0.0}
+    # chord_mm: every capsule that long (the shipped cut is 3 mm); None: the fast cut.
+    cut = FAST_CUT if chord_mm is None else {"max_chord_mm": chord_mm, "lead_in_turns": 0.0}
     spec = world_from_dict({**world, "thread": {"preset": preset, **cut}})
     rig = build_backend(spec)
     ctx = SkillContext.attach(rig)

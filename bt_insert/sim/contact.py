@@ -95,19 +95,16 @@ GLOBAL_OPTIONS = {
 # iterations, impratio 5, 4.1.0, same twist measure over 4 back-spin turns:
 #   10: 0.02° / 0.29°   7: 0.03° / 0.29°   6: 0.10° / 0.28°   5: 0.07° / 0.26°   4: 0.16° / 0.38°
 #    3: 2.15° / 2.34° (slips)   2: 0.35° / 0.55°   1: 0.59° / 0.75°   (not monotonic below 4)
-# On the full model's cut (3 mm chords all along) 5 iterations kept the clicks of 10 (4 of 4,
-# filtered 30.5–32.8 N against 30.2–32.6 N, drops 2.5–3.2 mm) and the bulb insertion's end.
-# The shipped cut (6 mm chords past a 3 mm lead-in turn, world/threads.py) has fewer thread
-# contacts, and there each iteration costs ≈ 8.5 µs per simulated ms, the pass itself ≈ 22 more
-# (its projection ≈ 16; MuJoCo timers, nominal episode, idle: 64 µs a step at 0 iterations, 104 at
-# 2, 121 at 4).
-# 4, not fewer: at 2 (00e0bc7, 5.35× real time, docs/levers/fast_model/) the back-spin clicks and
-# the grasp over four turns held, but under the centring's sideways probes the grasp gave (a
-# `bench misaligned` circle 0.76 mm off, the bulb cross-threaded) and the misalignment campaign's
-# cue tree reported SUCCESS on a bulb 0.62 mm off the socket's axis (trial 164); 3 repeated both,
-# 4 fixed both (the drift check fails that draw; the centred case threads, 0.18 mm / 0.20° off).
-# At 1 the probes tilt the bulb 1.1° in the fingers. tests/cell/test_model_budget_*.py compare
-# the shipped model with the full one (3 mm chords, 10 iterations).
+# At 5 the clicks are those of 10 (4 of 4, filtered 30.5–32.8 N against 30.2–32.6 N, drops
+# 2.5–3.2 mm) and the bulb insertion ends the same; tests/cell/test_noslip_budget_*.py compare.
+# The fast cut of the thread (6 mm chords past a 3 mm lead-in turn, world/threads.py) was
+# measured with 2 iterations (00e0bc7, not shipped): 107 µs of physics per simulated ms against
+# 128 at 5 (MuJoCo timers, scratch), 5.35× real time in all. It kept the back-spin clicks and the
+# grasp over four turns (0.51° / 0.70°), but under the centring's sideways probes the grasp gave
+# (a circle 0.76 mm off on one `bench misaligned` case), and the misalignment campaign's cue tree
+# reported SUCCESS on a bulb 0.62 mm off the socket's axis (trial 164; with 5 iterations the same
+# draw fails its drift check): so 5 stays. Each iteration costs ≈ 10 µs per simulated ms there,
+# the pass's projection ≈ 20 more; at 1 the probes tilt the bulb 1.1° in the fingers.
 # Tried and left out, for speed: no noslip while the bulb is screwed in (the pass sweeps every
 # thread contact, ≈ 100 once engaged). In a scratch profile it halved the nominal episode's physics
 # (216 → 114 µs per simulated ms; a screw-in step ≈ 190 µs instead of 400–590) and the grasp still
@@ -115,10 +112,10 @@ GLOBAL_OPTIONS = {
 # thread contacts creep, the tool drifts less, and the bulb tree on a socket 1 mm / 1° off ended
 # SUCCESS with the bulb 2.06 mm off axis where the drift check had caught it at 0.80 mm
 # (tests/campaign/test_outcomes.py::test_a_misplaced_socket_makes_the_bulb_tree_fail_rather_than_lie).
-#: The full model's noslip iterations (with ``world.threads.FULL_CUT``): the reference.
-FULL_NOSLIP_ITERATIONS = 10
+#: The fast model's noslip budget (with ``world.threads.FAST_CUT``; measured above, not shipped).
+FAST_NOSLIP_ITERATIONS = 2
 
 GRASP_OPTIONS = {
-    "noslip_iterations": 4,  # only while the fingers are closed (the backend switches it)
+    "noslip_iterations": 5,  # only while the fingers are closed (the backend switches it)
     "impratio": 5.0,
 }

@@ -175,8 +175,8 @@ def _add_root(body, pair: ThreadPair, name: str, *, friction: float | None) -> N
         return
     fixed, rc = pair.fixed, ROOT_CAPSULE_RADIUS_M
     if pair.moving.kind == "external":  # inside the mate's crest: the capsules' outer edge on the root
-        # The play is from the mate's crest where the lead-in's capsules' middles come nearest (a
-        # uniform cut, such as the full model's: from the nominal crest, d3582fe); the coarser
+        # The play is from the mate's nominal crest (d3582fe). With a lead-in cut (the fast cut)
+        # it is from the crest where the lead-in's capsules' middles come nearest, and the coarser
         # chords past it come closer (0.055 mm of play for the e27 at 6 mm); never closer than
         # ROOT_MIN_PLAY_M, whatever the cut (a root pressed into the crest of a coaxial part).
         sag_mm = fixed.lead_in_sag_mm if fixed.lead_in_turns > 0 else 0.0

@@ -23,11 +23,11 @@ has radius :math:`D_\text{major}/2 - \rho`, an internal one :math:`D_\text{minor
 D_\text{minor})/2` apart radially; the crests fit between turns only if
 :math:`d^2 + (p/2)^2 > (2\rho)^2`, the gap left being the axial backlash.
 
-Segments are set by a maximum chord length, not a count per turn, so large diameters stay as
-smooth as small ones: 3 mm over each ridge's leading turn, where the click happens, and 6 mm past
-it (at most half the ridge radius on a small thread), see :meth:`ThreadSpec.segment_turns`. The
-full model's cut, 3 mm all along (:data:`FULL_CUT`), is what the campaigns before 67171cc were run
-with; ``tests/cell/test_model_budget_*.py`` compare the two.
+Segments are set by a maximum chord length (3 mm, at most half the ridge radius on a small
+thread), not a count per turn, so large diameters stay as smooth as small ones. A ridge's leading
+turn can be cut finer than the rest (``lead_in_turns``, :meth:`ThreadSpec.segment_turns`): the
+fast cut, 6 mm past a 3 mm lead-in turn, is a speed lever, measured and not shipped (README,
+Performance).
 
 Example:
     >>> pair = thread_preset("e27")
@@ -51,12 +51,11 @@ Kind = Literal["internal", "external"]
 Hand = Literal["right", "left"]
 
 #: Default longest capsule past a ridge's lead-in, and over it (mm).
-BODY_CHORD_MM = 6.0
+BODY_CHORD_MM = 3.0
 LEAD_IN_CHORD_MM = 3.0
-#: The full model's cut, 3 mm chords all along: what the shipped cut (6 mm past a 3 mm lead-in
-#: turn) is compared with. With ``sim.contact.FULL_NOSLIP_ITERATIONS`` it is the model of before
-#: the noslip budget (c2e9149); from then to 9def254 the shipped model was this cut with 5.
-FULL_CUT: Mapping[str, float] = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}
+#: The fast cut, a speed lever measured and not shipped (README, Performance): 6 mm chords past a
+#: 3 mm lead-in turn. With ``sim.contact.FAST_NOSLIP_ITERATIONS`` it is the fast model of 00e0bc7.
+FAST_CUT: Mapping[str, float] = {"max_chord_mm": 6.0, "lead_in_turns": 1.0}
 
 
 @dataclass(frozen=True)
@@ -73,12 +72,12 @@ class ThreadSpec:
         starts: Number of thread starts; the lead is ``pitch_mm * starts``.
         hand: ``"right"`` or ``"left"``.
         max_chord_mm: Longest allowed capsule (chord of the helix) away from the lead-in; ``None``:
-            :data:`BODY_CHORD_MM` (6 mm), or half the ridge radius on a thread smaller than that
+            :data:`BODY_CHORD_MM` (3 mm), or half the ridge radius on a thread smaller than that
             allows. The physics cost follows the capsule count; on the bulb's 12.35 mm ridge
-            radius a 6 mm chord sags 0.37 mm against 0.09 at 3 mm (``tests/cell/test_model_budget_*.py``).
+            radius a 6 mm chord sags 0.37 mm against 0.09 at 3 mm (``tests/cell/test_fast_model_*.py``).
         lead_in_turns: Turns at the ridge's lead-in end (the fixed part's mouth, the moving part's
             tip) cut at ``lead_in_chord_mm``: the click is those two ends passing, and the part
-            rides on them while it is back-spun. 0: the whole ridge at ``max_chord_mm``.
+            rides on them while it is back-spun. 0 (the default): the whole ridge at ``max_chord_mm``.
         lead_in_chord_mm: Longest capsule over the lead-in; ``None``: :data:`LEAD_IN_CHORD_MM`
             (3 mm), or the body's chord if that is shorter.
         imperfection_sigma_mm: Std. dev. of a per-node radial error, mimicking 3D-printed parts.
@@ -95,7 +94,7 @@ class ThreadSpec:
     starts: int = 1
     hand: Hand = "right"
     max_chord_mm: float | None = None
-    lead_in_turns: float = 1.0
+    lead_in_turns: float = 0.0
     lead_in_chord_mm: float | None = None
     imperfection_sigma_mm: float = 0.0
     start_angle_deg: float = 0.0

@@ -71,11 +71,7 @@ def test_a_deeper_round_that_lands_on_the_thread_goes_on_shallower_or_gives_no_t
     from bt_insert.benchmarks.procedures import grasp_bulb, ok
     from bt_insert.skills import CenterOnSocket, MoveTo
 
-    # The bulb turned 60° in the gripper: its deeper probe 0 lands, and the shallower round's
-    # contacts lie off a circle (at 120° it lands and the shallower round gives the tilt; at 0°,
-    # 180°, 240° and 300° nothing lands).
-    run = make_cell(socket={"offset_mm": [-0.1, 0.2], "tilt_deg": 2.0, "tilt_dir_deg": 69.4, "yaw_deg": 300.0},
-                    bulb={"yaw_deg": 60.0})
+    run = make_cell(socket={"offset_mm": [-0.1, 0.2], "tilt_deg": 2.0, "tilt_dir_deg": 69.4, "yaw_deg": 300.0})
     grasp_bulb(run)
     ok(run, MoveTo(run.cell.named_targets()["socket.approach"]))
     events = []

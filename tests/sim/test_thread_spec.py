@@ -11,7 +11,7 @@ from bt_insert.exceptions import ThreadSpecError, UnknownChoiceError
 from bt_insert.sim.contact import BIT_THREAD_FIXED, BIT_THREAD_MOVING, THREAD_CONTACT
 from bt_insert.backends.drill.rig import DrillRig, build_rig_spec
 from bt_insert.sim.thread import PRESETS, ThreadPair, ThreadSpec, add_ridges, thread_preset
-from bt_insert.world.threads import FULL_CUT
+from bt_insert.world.threads import FAST_CUT
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -54,14 +54,14 @@ def test_nodes_lie_on_the_helix_with_bounded_chords(hand, starts):
 
 
 def test_large_diameters_get_more_segments_not_longer_chords():
-    small = thread_preset("e27", **FULL_CUT).fixed
-    large = thread_preset("m55x4", **FULL_CUT).fixed
+    small = thread_preset("e27").fixed
+    large = thread_preset("m55x4").fixed
     n_small, n_large = len(small.nodes_m(0)), len(large.nodes_m(0))
     assert n_large > 1.8 * n_small
     chords = np.linalg.norm(np.diff(large.nodes_m(0), axis=0), axis=1)
     assert chords.max() <= 3.0e-3 + 1e-12
-    # The shipped cut: the first turn from the leading end finer than the rest.
-    large = thread_preset("m55x4").fixed
+    # With a lead-in (the fast cut), the first turn from the leading end is cut finer.
+    large = dataclasses.replace(large, **FAST_CUT)
     chords = np.linalg.norm(np.diff(large.nodes_m(0), axis=0), axis=1)
     turn_len = np.hypot(2 * np.pi * large.ridge_radius_mm, large.lead_mm) * 1e-3
     n_lead = int(np.ceil(large.lead_in_turns * turn_len / (large.lead_in_chord * 1e-3)))
@@ -69,7 +69,7 @@ def test_large_diameters_get_more_segments_not_longer_chords():
 
 
 def test_the_lead_in_is_at_the_end_asked_and_the_same_helix_either_way():
-    spec = thread_preset("e27").fixed
+    spec = thread_preset("e27", **FAST_CUT).fixed
     start, end = spec.nodes_m(0, "start"), spec.nodes_m(0, "end")
     assert len(start) == len(end)
     np.testing.assert_allclose(start[[0, -1]], end[[0, -1]], atol=1e-12)  # same ends of the same helix
@@ -177,8 +177,7 @@ def test_a_lead_in_near_the_ends_leaves_no_capsule_too_short_to_build(turns, lea
 
 
 def test_the_default_cut_fits_a_thread_smaller_than_its_chords_and_a_set_one_is_checked():
-    # A thread whose ridge radius is under 6 mm: half of it is shorter than either default chord
-    # (6 mm, and 3 mm over the lead-in).
+    # A thread whose ridge radius is under 6 mm: half of it is less than the 3 mm default.
     small = thread_preset("e27", major_diameter_mm=10.0, minor_diameter_mm=8.6, crest_radius_mm=0.6).fixed
     assert small.body_chord_mm == pytest.approx(0.5 * small.ridge_radius_mm)  # defaulted: it fits
     assert small.body_chord_mm < 3.0 and small.lead_in_chord == small.body_chord_mm

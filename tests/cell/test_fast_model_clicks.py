@@ -1,0 +1,57 @@
+"""The fast model (6 mm thread chords past a 3 mm lead-in, 2 noslip iterations) against the full one.
+
+On the bulb back-spin. A speed lever measured and not shipped (README, Performance): the
+thread's capsules 6 mm chords of the helix instead of 3 mm except over each ridge's lead-in turn
+(fewer thread contacts), and the grasp's noslip pass, which is global in MuJoCo and so sweeps
+every thread contact once the bulb is in the socket, at 2 iterations. It keeps the clicks, the
+drops, the press between them and the grasp over four turns — this test — but not the centring's
+grasp under sideways probes, nor the misalignment campaign's zero false successes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bt_insert.benchmarks.procedures import bulb_backspin
+from bt_insert.sensing.analysis import analyze
+from bt_insert.sensing.cue import CueDetectorConfig
+from bt_insert.sim import contact
+from bt_insert.world.threads import FAST_CUT
+
+FULL_NOSLIP = 10  # the setting every measurement before the noslip budget was made with
+FULL_CUT = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}  # the shipped cut: 3 mm chords all along
+
+
+def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, cut: dict) -> dict:
+    with monkeypatch.context() as patch:
+        patch.setitem(contact.GRASP_OPTIONS, "noslip_iterations", noslip)
+        run = bulb_backspin("locking_adapter", 4.0, thread={"preset": "e27", **cut})
+    log = run.log
+    sel = log["t"] >= run.marks["backspin"]
+    cfg = CueDetectorConfig(starts=run.cell.thread.starts, press_setpoint_n=10.0)
+    # drop_m is read within 40 ms of each spike: the issue's "drop >= 2 mm within 40 ms".
+    a = analyze(log["t"][sel], log["fz"][sel], log["part_theta_rel"][sel], log["tool_z"][sel], cfg,
+                drop_window_s=0.04)
+    slip = run.extra["slip_deg"]
+    n_thread = sum(1 for i in range(run.cell.model.ngeom) if "ridge" in (run.cell.model.geom(i).name or ""))
+    return {"noslip": int(run.cell.model.opt.noslip_iterations), "thread_geoms": n_thread, "spikes": a.n_spikes,
+            "amplitudes_n": [s.amplitude_n for s in a.spikes], "drops_m": [s.drop_m for s in a.spikes],
+            "background_n": a.background_range_n, "slip_net_deg": float(abs(slip[-1] - slip[0])),
+            "slip_ptp_deg": float(np.ptp(slip))}
+
+
+def test_the_fast_model_keeps_the_clicks_and_the_grasp_of_the_full_one(monkeypatch):
+    fast = _clicks(monkeypatch, contact.FAST_NOSLIP_ITERATIONS, dict(FAST_CUT))
+    full = _clicks(monkeypatch, FULL_NOSLIP, FULL_CUT)
+    print("fast", fast, "\nfull", full)
+    # The comparison really ran two models: fewer iterations, fewer capsules (102 against 148:
+    # the lead-in turn of each ridge is cut as finely as the full model's).
+    assert fast["noslip"] < full["noslip"] == FULL_NOSLIP
+    assert fast["thread_geoms"] < 0.75 * full["thread_geoms"]
+    assert fast["spikes"] == full["spikes"] == 4  # one click per turn, both models
+    # Measured 30.8–32.1 N against 30.2–33.3 N: the issue's band is ±20 % of the full model's.
+    assert np.mean(fast["amplitudes_n"]) == pytest.approx(np.mean(full["amplitudes_n"]), rel=0.2)
+    assert min(fast["drops_m"]) >= 2e-3 and min(full["drops_m"]) >= 2e-3
+    assert fast["background_n"] < 2.5  # well under the detector's re-arm level between clicks
+    assert fast["slip_net_deg"] <= 1.0 and fast["slip_ptp_deg"] <= 1.0

@@ -1,0 +1,57 @@
+"""Cheaper models against the full one on the whole bulb insertion (see contact.py).
+
+The shipped noslip budget (5 iterations against 10), and the fast model, a speed lever not
+shipped (6 mm thread chords past a 3 mm lead-in turn and 2 iterations; test_fast_model_clicks.py).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from bt_insert.sim import contact
+from bt_insert.world.threads import FAST_CUT
+
+from ..cli_runs import TREES, RunDir, run_cli
+
+FULL_NOSLIP = 10
+FAST_SETS = tuple(arg for key, value in FAST_CUT.items() for arg in ("--set", f"world.thread.{key}={value}"))
+
+
+def _insert(tmp_path, monkeypatch: pytest.MonkeyPatch, noslip: int, *sets: str) -> dict:
+    out = tmp_path / f"noslip{noslip}"
+    with monkeypatch.context() as patch:
+        patch.setitem(contact.GRASP_OPTIONS, "noslip_iterations", noslip)
+        code, _, err = run_cli("run", TREES / "bulb_insertion.yaml", "--out", out, "--quiet", *sets)
+    summary = RunDir(code, "", err, out).summary
+    assert code == 0, err
+    return summary
+
+
+def _inserts_alike(cheap: dict, full: dict, lateral_mm: float, tilt_deg: float) -> None:
+    keys = ("status", "outcome", "cue_time_s", "engaged_turns", "insertion_depth_mm", "max_abs_force_filt_n")
+    print({k: (cheap[k], full[k]) for k in keys}, cheap["ground_truth"], full["ground_truth"])
+    assert cheap["outcome"] == full["outcome"] == "threaded" and cheap["true_success"]
+    # The cue on the same passage of the thread start: within 0.05 of a back-spin turn (0.3 s at
+    # 60°/s; a turn is 6 s).
+    assert cheap["cue_time_s"] == pytest.approx(full["cue_time_s"], abs=0.05 * 6.0)
+    assert cheap["engaged_turns"] == pytest.approx(full["engaged_turns"], abs=0.02)
+    assert cheap["insertion_depth_mm"] == pytest.approx(full["insertion_depth_mm"], abs=0.3)
+    assert cheap["max_abs_force_filt_n"] == pytest.approx(full["max_abs_force_filt_n"], rel=0.2)
+    c, f = cheap["ground_truth"], full["ground_truth"]
+    assert c["part_lateral_mm"] == pytest.approx(f["part_lateral_mm"], abs=lateral_mm)
+    assert c["part_tilt_deg"] == pytest.approx(f["part_tilt_deg"], abs=tilt_deg)
+
+
+def test_the_cheaper_noslip_inserts_the_bulb_as_the_full_one_does(tmp_path, monkeypatch):
+    # Measured with the 192-line funnel: cue 17.153 s against 16.970 s (with the 48-line one 17.122
+    # against 17.135: renumbering the socket's geoms alone moved the 5-iteration run's cue by 0.03 s,
+    # the noslip sweep being order-dependent).
+    budget = _insert(tmp_path, monkeypatch, contact.GRASP_OPTIONS["noslip_iterations"])
+    _inserts_alike(budget, _insert(tmp_path, monkeypatch, FULL_NOSLIP), lateral_mm=0.1, tilt_deg=0.2)
+
+
+def test_the_fast_model_inserts_the_bulb_as_the_full_one_does(tmp_path, monkeypatch):
+    # Measured: cue 17.078 s against 16.970 s; 0.14 mm / 0.14° off the socket's axis against
+    # 0.18 mm / 0.25° (the coarser chords past the lead-in meet the bulb's root).
+    fast = _insert(tmp_path, monkeypatch, contact.FAST_NOSLIP_ITERATIONS, *FAST_SETS)
+    _inserts_alike(fast, _insert(tmp_path, monkeypatch, FULL_NOSLIP), lateral_mm=0.25, tilt_deg=0.3)
