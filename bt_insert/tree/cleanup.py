@@ -5,6 +5,9 @@ not run anything when a *parent* halts the subtree — exactly when a real cell 
 release and retract. :class:`Cleanup` has two children:
 
 * the body runs; SUCCESS is reported as is (the handler is skipped unless ``on_success``);
+* with ``on_success``, a handler that fails after a successful body makes the node FAILURE: the
+  "finally" did not finish (a ``Release`` that faulted leaves the part in the gripper, and a
+  SUCCESS there would be a false success);
 * on body FAILURE the handler is ticked to completion (the node stays RUNNING meanwhile),
   then the node reports FAILURE — the body's status, whatever the handler returned;
 * on a halt (``stop(INVALID)`` while RUNNING) the body is halted first (its leaves stop the
@@ -80,7 +83,8 @@ class Cleanup(py_trees.composites.Composite):
             yield self
             return
         self._handler_done(self.handler.status)
-        self.stop(self.body_status)
+        failed_finally = self.body_status == Status.SUCCESS and self.handler.status != Status.SUCCESS
+        self.stop(Status.FAILURE if failed_finally else self.body_status)
         yield self
 
     def stop(self, new_status: Status = Status.INVALID) -> None:

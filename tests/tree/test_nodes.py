@@ -69,6 +69,18 @@ def test_cleanup_skips_the_handler_after_success_unless_on_success():
     assert tick_until_done(finally_, context) == Status.SUCCESS and ("handler", "SUCCESS") in log
 
 
+def test_a_finally_whose_handler_fails_after_a_successful_body_fails():
+    # A Release that faults after the screw-in leaves the bulb in the gripper: SUCCESS would lie
+    # (faults campaign on the fast cut with 4 noslip iterations, blind tree, trial 17).
+    context, _ = bound_context()
+    log = []
+    node = Cleanup("C", Scripted("body", log=log), Scripted("release", ticks=2, final=Status.FAILURE, log=log),
+                   context, on_success=True)
+    assert tick_until_done(node, context) == Status.FAILURE
+    assert log[-1] == ("release", "FAILURE") and node.handler_status == Status.FAILURE
+    assert "handler FAILURE" in node.failure_reason
+
+
 def test_halting_a_cleanup_halts_the_body_then_finishes_the_handler_before_returning():
     context, robot = bound_context()
     log = []
