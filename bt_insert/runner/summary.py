@@ -41,7 +41,8 @@ def failure_origin(node: py_trees.behaviour.Behaviour) -> dict[str, Any] | None:
 
     A leaf reports its skill's failure (``limit``: which limit tripped — ``force_ceiling_n``,
     ``stall``, ``fault``, ``engagement``, ...); a timeout that fired reports itself; a cleanup
-    reports its body (the handler ran because of it); a composite follows its failed child (the
+    reports its body (the handler ran because of it), or its handler when that failed after a
+    successful body (a ``Release`` that faulted); a composite follows its failed child (the
     current child first); anything else (an inverter of a success) reports itself.
     """
     if node.status != Status.FAILURE:
@@ -53,7 +54,7 @@ def failure_origin(node: py_trees.behaviour.Behaviour) -> dict[str, Any] | None:
     if isinstance(node, SimTimeout) and node.timed_out:
         return {"leaf": node.name, "reason": node.failure_reason, "limit": "timeout"}
     if isinstance(node, Cleanup):
-        found = failure_origin(node.body)
+        found = failure_origin(node.body) or failure_origin(node.handler)
         return found or {"leaf": node.name, "reason": node.failure_reason or "failed", "limit": ""}
     if isinstance(node, py_trees.decorators.Inverter):
         return {"leaf": node.name, "reason": "inverted: its child succeeded", "limit": ""}

@@ -6,6 +6,7 @@ import time
 
 from py_trees.common import Status
 
+from bt_insert.runner.summary import failure_origin
 from bt_insert.tree import Cleanup, SimTimeout
 
 from .helpers import Scripted, bound_context
@@ -79,6 +80,8 @@ def test_a_finally_whose_handler_fails_after_a_successful_body_fails():
     assert tick_until_done(node, context) == Status.FAILURE
     assert log[-1] == ("release", "FAILURE") and node.handler_status == Status.FAILURE
     assert "handler FAILURE" in node.failure_reason
+    # The run's failure names the handler's leaf, whose limit (a fault) decides the back-off.
+    assert failure_origin(node)["leaf"] == "release"
 
 
 def test_halting_a_cleanup_halts_the_body_then_finishes_the_handler_before_returning():
