@@ -88,8 +88,8 @@ def build_cell_spec(world: WorldSpec, description: RobotDescription, *,
     opt.timestep = 1.0 / world.sensor.rate_hz
     opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    # The grasp holds under torsion only with noslip and stiff friction (contact.py); a rigid
-    # mount needs neither.
+    # The grasp holds under torsion only with stiff friction rows (contact.py); a rigid
+    # mount does not need them.
     grasp = cell.has_gripper
     opt.noslip_iterations = GRASP_OPTIONS["noslip_iterations"] if grasp else 0
     opt.impratio = GRASP_OPTIONS["impratio"] if grasp else 1.0

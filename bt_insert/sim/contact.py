@@ -10,8 +10,8 @@ The values are not MuJoCo's defaults, and each departure has a measured reason
   ``solref = 0.004`` (time constant, damping ratio 1): MuJoCo's default 0.02 s is so soft that
   the pressed part skips a thread turn.
 * **Grasp contact** (pads on the bulb) — held under torsion only with an elliptic friction
-  cone plus noslip iterations and a friction impedance ratio above 1 (set globally, see
-  :data:`GRASP_OPTIONS`); without noslip every grasp creeps at a rate proportional to the
+  cone and stiff friction rows, a frictional impedance ratio of 100 (set globally, see
+  :data:`GRASP_OPTIONS`); with softer rows every grasp creeps at a rate proportional to the
   torque. ``condim = 4`` adds torsional friction, the paper's Feature C (high-friction tape) against rotation about the bulb axis. Stiffer
   than the thread (``solref 0.002``): a softer grasp let the bulb bounce on its pads after a
   landing.
@@ -81,41 +81,30 @@ GLOBAL_OPTIONS = {
 
 # The grasp under torsion (pads on the bulb while it is back-spun through four clicks). Measured
 # as the bulb's twist about its own axis in the fingers (swing-twist decomposition, so the
-# rocking of the bulb does not count), net / peak-to-peak over 4 back-spin turns:
-#   impratio 1:  4.0.1 0.52° / 0.67°,  4.1.0 0.88° / 1.03°  (4.1.0's vectorised solver; the
-#                slip comes in steps at each click's landing impulse, 0.1–0.5° each)
-#   impratio 3:  4.0.1 0.05° / 0.34°,  4.1.0 0.11° / 0.41°
-#   impratio 5:  4.0.1 0.02° / 0.29°,  4.1.0 0.02° / 0.29°
-#   impratio 10:                       4.1.0 0.32° / 0.50°
-# noslip 20 instead of 10 (0.97°) and a tighter noslip tolerance (1.26°) did not help; a
-# frictional impedance ratio above 1 makes the friction rows stiffer than the normal ones, so
-# the pads stop creeping through each landing impulse.
-# The noslip pass is global: once the bulb is in the socket it also sweeps the ≈ 100 thread
-# contacts, and it was most of the engaged phase's cost (≈ 60 µs per iteration on 2 cores). Its
-# iterations, impratio 5, 4.1.0, same twist measure over 4 back-spin turns:
-#   10: 0.02° / 0.29°   7: 0.03° / 0.29°   6: 0.10° / 0.28°   5: 0.07° / 0.26°   4: 0.16° / 0.38°
-#    3: 2.15° / 2.34° (slips)   2: 0.35° / 0.55°   1: 0.59° / 0.75°   (not monotonic below 4)
-# At 5 the clicks are those of 10 (4 of 4, filtered 30.5–32.8 N against 30.2–32.6 N, drops
-# 2.5–3.2 mm) and the bulb insertion ends the same; tests/cell/test_noslip_budget_*.py compare.
-# The fast cut of the thread (6 mm chords past a 3 mm lead-in turn, world/threads.py) was
-# measured with 2 iterations (00e0bc7, not shipped): 107 µs of physics per simulated ms against
-# 128 at 5 (MuJoCo timers, scratch), 5.35× real time in all. It kept the back-spin clicks and the
-# grasp over four turns (0.51° / 0.70°), but under the centring's sideways probes the grasp gave
-# (a circle 0.76 mm off on one `bench misaligned` case), and the misalignment campaign's cue tree
-# reported SUCCESS on a bulb 0.62 mm off the socket's axis (trial 164; with 5 iterations the same
-# draw fails its drift check): so 5 stays. Each iteration costs ≈ 10 µs per simulated ms there,
-# the pass's projection ≈ 20 more; at 1 the probes tilt the bulb 1.1° in the fingers.
-# Tried and left out, for speed: no noslip while the bulb is screwed in (the pass sweeps every
-# thread contact, ≈ 100 once engaged). In a scratch profile it halved the nominal episode's physics
-# (216 → 114 µs per simulated ms; a screw-in step ≈ 190 µs instead of 400–590) and the grasp still
-# held (0.18° of twist over the turn, against −0.28°), but it is not the same physics: without the pass the
-# thread contacts creep, the tool drifts less, and the bulb tree on a socket 1 mm / 1° off ended
-# SUCCESS with the bulb 2.06 mm off axis where the drift check had caught it at 0.80 mm
-# (tests/campaign/test_outcomes.py::test_a_misplaced_socket_makes_the_bulb_tree_fail_rather_than_lie).
-#: The fast model's noslip budget (with ``world.threads.FAST_CUT``; measured above, not shipped).
-FAST_NOSLIP_ITERATIONS = 2
+# rocking of the bulb does not count), net / peak-to-peak over 4 back-spin turns, mujoco 4.1.0.
+# A soft friction row creeps at a rate proportional to its force times its regularisation; the
+# frictional impedance ratio (impratio) divides that regularisation, MuJoCo's noslip pass
+# removes the creep after the solve instead.
+#   with a noslip pass of 10 (every measurement before 2026-12-24): impratio 1 0.88° / 1.03°,
+#     3 0.11° / 0.41°, 5 0.02° / 0.29°, 10 0.32° / 0.50°; at impratio 5, 5 iterations 0.07° /
+#     0.26°, 4 0.16° / 0.38°, 3 2.15° / 2.34° (slips), 2 0.35° / 0.55°.
+#   without it (noslip 0): impratio 5 4.8° / 4.9° (creeps through every click), 20 1.2° / 1.3°,
+#     30 0.78° / 0.87°, 50 0.48° / 0.57°, 100 0.22° / 0.32°.
+# So the grasp is held by stiff friction rows alone: impratio 100, no noslip pass. The pass is
+# global in MuJoCo, so once the bulb is in the socket it also swept the ≈ 100–150 thread contacts
+# and was half of the episode's physics (204 µs per simulated ms with 5 iterations, 78 without:
+# `bt-insert bench episode`). The impratio is global too: the thread's friction rows get as stiff,
+# which is what the noslip pass did to them (without either they creep, and the tool then drifted
+# less: a socket 1 mm / 1° off ended SUCCESS 2.06 mm off axis where the drift check caught it at
+# 0.80 mm — tests/campaign/test_outcomes.py keeps that case). At 4 back-spin turns the clicks are
+# the full grasp's (4 of 4, filtered 31–35 N against 30–32 N, drops 2.9–3.2 mm against 2.5–3.6);
+# tests/cell/test_grasp_model_*.py compare the two on the back-spin and the whole insertion.
+#: The grasp every measurement before the stiff-friction grasp was made with; the tests compare against it.
+REFERENCE_GRASP_OPTIONS = {"noslip_iterations": 10, "impratio": 5.0}
+#: The fast model's grasp (with ``world.threads.FAST_CUT``; measured in 00e0bc7, not shipped).
+FAST_GRASP_OPTIONS = {"noslip_iterations": 2, "impratio": 5.0}
 
 GRASP_OPTIONS = {
-    "noslip_iterations": 5,  # only while the fingers are closed (the backend switches it)
-    "impratio": 5.0,
+    "noslip_iterations": 0,  # if set, only while the fingers are closed (the backend switches it)
+    "impratio": 100.0,
 }

@@ -16,7 +16,7 @@ Pads (in each finger's frame, the bulb's glass sphere of radius R seated at ``(0
 * ``flat`` — one flat face per finger touching the sphere's equator, for comparison.
 
 Pad contacts use :data:`~bt_insert.sim.contact.PAD_CONTACT`; they only hold under torsion with
-the elliptic cone and noslip iterations the cell sets globally (see that module).
+the elliptic cone and the stiff friction rows (impratio) the cell sets globally (see that module).
 """
 
 from __future__ import annotations

@@ -54,7 +54,7 @@ Hand = Literal["right", "left"]
 BODY_CHORD_MM = 3.0
 LEAD_IN_CHORD_MM = 3.0
 #: The fast cut, a speed lever measured and not shipped (README, Performance): 6 mm chords past a
-#: 3 mm lead-in turn. With ``sim.contact.FAST_NOSLIP_ITERATIONS`` it is the fast model of 00e0bc7.
+#: 3 mm lead-in turn. With ``sim.contact.FAST_GRASP_OPTIONS`` it is the fast model of 00e0bc7.
 FAST_CUT: Mapping[str, float] = {"max_chord_mm": 6.0, "lead_in_turns": 1.0}
 
 

@@ -77,10 +77,12 @@ def test_a_deeper_round_that_lands_on_the_thread_goes_on_shallower_or_gives_no_t
     events = []
     record = run.ctx.event
     run.ctx.event = lambda name, **kw: (events.append((name, kw)), record(name, **kw))[1]
-    deep = CenterOnSocket(probes=6, rounds=2, tilt_probe_mm=2.4, timeout_s=90)
+    # 3 mm deep: with the noslip grasp this draw landed at 2.4 mm; with the stiff-friction one it
+    # clears the thread there and lands at 3.0 (measured: goes on shallower, 1.997° for 2°).
+    deep = CenterOnSocket(probes=6, rounds=2, tilt_probe_mm=3.0, timeout_s=90)
     ok(run, deep)
     landed = [kw for name, kw in events if name in ("tilt_probe_shallower", "tilt_probe_skipped")]
-    assert landed, "this draw lands on the thread at 2.4 mm"
+    assert landed, "this draw lands on the thread at 3.0 mm"
     skipped = any(name == "tilt_probe_skipped" for name, _ in events)
     assert ("tilt_x_deg" in deep.result) != skipped
     if skipped:  # the tool stays upright, on the upper round's centre

@@ -19,13 +19,13 @@ from bt_insert.sensing.cue import CueDetectorConfig
 from bt_insert.sim import contact
 from bt_insert.world.threads import FAST_CUT
 
-FULL_NOSLIP = 10  # the setting every measurement before the noslip budget was made with
 FULL_CUT = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}  # the shipped cut: 3 mm chords all along
 
 
-def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, cut: dict) -> dict:
+def _clicks(monkeypatch: pytest.MonkeyPatch, options: dict, cut: dict) -> dict:
     with monkeypatch.context() as patch:
-        patch.setitem(contact.GRASP_OPTIONS, "noslip_iterations", noslip)
+        for key, value in options.items():
+            patch.setitem(contact.GRASP_OPTIONS, key, value)
         run = bulb_backspin("locking_adapter", 4.0, thread={"preset": "e27", **cut})
     log = run.log
     sel = log["t"] >= run.marks["backspin"]
@@ -42,12 +42,12 @@ def _clicks(monkeypatch: pytest.MonkeyPatch, noslip: int, cut: dict) -> dict:
 
 
 def test_the_fast_model_keeps_the_clicks_and_the_grasp_of_the_full_one(monkeypatch):
-    fast = _clicks(monkeypatch, contact.FAST_NOSLIP_ITERATIONS, dict(FAST_CUT))
-    full = _clicks(monkeypatch, FULL_NOSLIP, FULL_CUT)
+    fast = _clicks(monkeypatch, contact.FAST_GRASP_OPTIONS, dict(FAST_CUT))
+    full = _clicks(monkeypatch, contact.REFERENCE_GRASP_OPTIONS, FULL_CUT)
     print("fast", fast, "\nfull", full)
     # The comparison really ran two models: fewer iterations, fewer capsules (102 against 148:
     # the lead-in turn of each ridge is cut as finely as the full model's).
-    assert fast["noslip"] < full["noslip"] == FULL_NOSLIP
+    assert fast["noslip"] < full["noslip"] == contact.REFERENCE_GRASP_OPTIONS["noslip_iterations"]
     assert fast["thread_geoms"] < 0.75 * full["thread_geoms"]
     assert fast["spikes"] == full["spikes"] == 4  # one click per turn, both models
     # Measured 30.8–32.1 N against 30.2–33.3 N: the band is ±20 % of the full model's.

@@ -1,7 +1,8 @@
 """Cheaper models against the full one on the whole bulb insertion (see contact.py).
 
-The shipped noslip budget (5 iterations against 10), and the fast model, a speed lever not
-shipped (6 mm thread chords past a 3 mm lead-in turn and 2 iterations; test_fast_model_clicks.py).
+The shipped grasp (stiff friction rows, no noslip pass) against the reference one (a noslip pass
+of 10), and the fast model, a speed lever not shipped (6 mm thread chords past a 3 mm lead-in turn
+and a noslip pass of 2; test_fast_model_clicks.py).
 """
 
 from __future__ import annotations
@@ -13,14 +14,14 @@ from bt_insert.world.threads import FAST_CUT
 
 from ..cli_runs import TREES, RunDir, run_cli
 
-FULL_NOSLIP = 10
 FAST_SETS = tuple(arg for key, value in FAST_CUT.items() for arg in ("--set", f"world.thread.{key}={value}"))
 
 
-def _insert(tmp_path, monkeypatch: pytest.MonkeyPatch, noslip: int, *sets: str) -> dict:
-    out = tmp_path / f"noslip{noslip}"
+def _insert(tmp_path, monkeypatch: pytest.MonkeyPatch, options: dict, *sets: str) -> dict:
+    out = tmp_path / "_".join(f"{key}{value}" for key, value in options.items())
     with monkeypatch.context() as patch:
-        patch.setitem(contact.GRASP_OPTIONS, "noslip_iterations", noslip)
+        for key, value in options.items():
+            patch.setitem(contact.GRASP_OPTIONS, key, value)
         code, _, err = run_cli("run", TREES / "bulb_insertion.yaml", "--out", out, "--quiet", *sets)
     summary = RunDir(code, "", err, out).summary
     assert code == 0, err
@@ -42,16 +43,18 @@ def _inserts_alike(cheap: dict, full: dict, lateral_mm: float, tilt_deg: float) 
     assert c["part_tilt_deg"] == pytest.approx(f["part_tilt_deg"], abs=tilt_deg)
 
 
-def test_the_cheaper_noslip_inserts_the_bulb_as_the_full_one_does(tmp_path, monkeypatch):
-    # Measured with the 192-line funnel: cue 17.153 s against 16.970 s (with the 48-line one 17.122
-    # against 17.135: renumbering the socket's geoms alone moved the 5-iteration run's cue by 0.03 s,
-    # the noslip sweep being order-dependent).
-    budget = _insert(tmp_path, monkeypatch, contact.GRASP_OPTIONS["noslip_iterations"])
-    _inserts_alike(budget, _insert(tmp_path, monkeypatch, FULL_NOSLIP), lateral_mm=0.1, tilt_deg=0.2)
+def test_the_stiff_friction_grasp_inserts_the_bulb_as_the_reference_one_does(tmp_path, monkeypatch):
+    # Measured: cue 17.101 s against 16.970 s; 0.29 mm / 0.43° off the socket's axis after the release
+    # against 0.18 mm / 0.25°, both well inside the threaded tolerance (0.55 mm / 1.0°); so the fast
+    # model's tolerances below.
+    shipped = _insert(tmp_path, monkeypatch, dict(contact.GRASP_OPTIONS))
+    _inserts_alike(shipped, _insert(tmp_path, monkeypatch, contact.REFERENCE_GRASP_OPTIONS), lateral_mm=0.25,
+                   tilt_deg=0.3)
 
 
 def test_the_fast_model_inserts_the_bulb_as_the_full_one_does(tmp_path, monkeypatch):
     # Measured: cue 17.078 s against 16.970 s; 0.14 mm / 0.14° off the socket's axis against
     # 0.18 mm / 0.25° (the coarser chords past the lead-in meet the bulb's root).
-    fast = _insert(tmp_path, monkeypatch, contact.FAST_NOSLIP_ITERATIONS, *FAST_SETS)
-    _inserts_alike(fast, _insert(tmp_path, monkeypatch, FULL_NOSLIP), lateral_mm=0.25, tilt_deg=0.3)
+    fast = _insert(tmp_path, monkeypatch, contact.FAST_GRASP_OPTIONS, *FAST_SETS)
+    _inserts_alike(fast, _insert(tmp_path, monkeypatch, contact.REFERENCE_GRASP_OPTIONS), lateral_mm=0.25,
+                   tilt_deg=0.3)
