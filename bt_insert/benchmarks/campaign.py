@@ -2,8 +2,8 @@
 
 Runs the same small campaign (the cue tree, ``trials`` trials, on draws over the same band as
 ``campaigns/band_1mm_1deg.yaml``: socket up to 1 mm / 1° off) on a local pool of one worker and of ``workers`` workers, and reports for each
-the wall time, trials per hour, trials per hour per core, the CPU per trial and the workers' peak
-memory; then the speed-up (the goal is linear) and, from the measured CPU and memory per trial,
+the wall time, trials per hour, trials per hour per core, the CPU per trial, the workers' peak
+memory and the trials' outcomes (a model whose trials fail early runs more of them an hour); then the speed-up (the goal is linear) and, from the measured CPU and memory per trial,
 an *estimate* of what a 10 000-trial campaign costs on a Ray cluster of K nodes — labelled as
 an estimate: this machine has one node.
 
@@ -52,7 +52,8 @@ def run(root: str | Path | None = None, trials: int = 4, workers: int | None = N
                              "trials_per_hour": round(3600 * trials / wall, 1),
                              "trials_per_hour_per_core": round(3600 * trials / wall / n, 1),
                              "cpu_s_per_trial": round(summary["cpu_time_s"] / trials, 2),
-                             "peak_rss_mb": summary["peak_rss_mb"]})
+                             "peak_rss_mb": summary["peak_rss_mb"],
+                             "outcomes": summary.get("trees", {}).get("cue", {}).get("outcomes", {})})
     one, many = settings[0], settings[-1]
     cpu = max(s["cpu_s_per_trial"] for s in settings)
     memory = max(s["peak_rss_mb"] for s in settings)  # the in-process worker carries the driver too
@@ -70,10 +71,11 @@ def run(root: str | Path | None = None, trials: int = 4, workers: int | None = N
 def report(out: dict) -> str:
     lines = ["Campaign throughput (the cue tree on the band draws; local pool):",
              f"  {'workers':>7} {'trials':>6} {'wall s':>7} {'trials/h':>9} {'per core':>9} {'CPU s/trial':>11} "
-             f"{'peak MB':>8}"]
+             f"{'peak MB':>8}  outcomes"]
     for s in out["settings"]:
         lines.append(f"  {s['workers']:7d} {s['trials']:6d} {s['wall_s']:7.1f} {s['trials_per_hour']:9.1f} "
-                     f"{s['trials_per_hour_per_core']:9.1f} {s['cpu_s_per_trial']:11.2f} {s['peak_rss_mb']:8.0f}")
+                     f"{s['trials_per_hour_per_core']:9.1f} {s['cpu_s_per_trial']:11.2f} {s['peak_rss_mb']:8.0f}  "
+                     + ", ".join(f"{k} {v}" for k, v in sorted(s.get("outcomes", {}).items())))
     est = out["cluster_estimate"]
     lines.append(f"  speed-up {out['speedup']}× on {out['settings'][-1]['workers']} workers")
     lines.append(f"  {est['label']}: {est['trials']} trials = {est['cpu_core_hours']} core-hours; "

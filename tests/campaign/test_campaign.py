@@ -225,17 +225,20 @@ def test_the_throughput_benchmark_reports_rates_and_labels_the_cluster_cost_an_e
     from bt_insert.benchmarks import campaign as bench
 
     def fake(spec, out, *, workers, **_):  # stands in for a minutes-long real campaign
-        return {"wall_time_s": 40.0 / workers, "cpu_time_s": 36.0, "peak_rss_mb": 700.0}
+        return {"wall_time_s": 40.0 / workers, "cpu_time_s": 36.0, "peak_rss_mb": 700.0,
+                "trees": {"cue": {"outcomes": {"threaded": 3, "cross_threaded": 1}}}}
 
     monkeypatch.setattr("bt_insert.campaign.run_campaign", fake)
     out = bench.run(trials=4, workers=2)
     one, two = out["settings"]
     assert (one["trials_per_hour"], two["trials_per_hour"], two["trials_per_hour_per_core"]) == (360.0, 720.0, 360.0)
     assert out["speedup"] == 2.0 and one["cpu_s_per_trial"] == 9.0
+    assert two["outcomes"] == {"threaded": 3, "cross_threaded": 1}  # what the trials did, beside their rate
     est = out["cluster_estimate"]
     assert "estimate" in est["label"] and est["cpu_core_hours"] == 25.0  # 10 000 × 9 s
     assert est["clusters"][0] == {"nodes": 1, "cores": 16, "wall_h": round(25.0 / 16, 2), "memory_per_node_gb": 10.9}
     assert "speed-up 2.0× on 2 workers" in bench.report(out)
+    assert "cross_threaded 1, threaded 3" in bench.report(out)
 
 
 def test_the_summary_pairs_one_trees_caught_bad_starts_with_anothers_outcome(tmp_path):
