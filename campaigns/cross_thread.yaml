@@ -1,9 +1,9 @@
 # Bad starts on purpose: the socket 1.2–2.5 mm off and 1.5–3° tilted, where the cue tree's bulb
 # goes in off its thread or sticks (the 1.3/−0.9 mm, 1.5° case of `bt-insert bench misaligned`
-# ends 2.6 mm off the axis). Measures how many bad starts each tree catches (does not report
-# SUCCESS on) and how many the recover tree brings to threaded. 80 trials: about 2 in 3 of these
-# draws give the cue tree a bad start (53 of 80 at dd3919c), and the acceptance wants at least 40
-# of them.
+# ends cross-threaded). Measures how many bad starts each tree catches (does not report SUCCESS
+# on) and how many the recover tree brings to threaded. 80 trials: about half of these draws give
+# the cue tree a bad start (43 of 80 with the stiff-friction grasp, 53 with the noslip one), and
+# the acceptance wants at least 40 of them.
 #
 #   bt-insert campaign campaigns/cross_thread.yaml --out runs/cross_thread
 name: cross_thread
