@@ -13,37 +13,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bt_insert.benchmarks.procedures import bulb_backspin
-from bt_insert.sensing.analysis import analyze
-from bt_insert.sensing.cue import CueDetectorConfig
 from bt_insert.sim import contact
 from bt_insert.world.threads import FAST_CUT
+
+from .cell_runs import backspin_clicks
 
 FULL_CUT = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}  # the shipped cut: 3 mm chords all along
 
 
-def _clicks(monkeypatch: pytest.MonkeyPatch, options: dict, cut: dict) -> dict:
-    with monkeypatch.context() as patch:
-        for key, value in options.items():
-            patch.setitem(contact.GRASP_OPTIONS, key, value)
-        run = bulb_backspin("locking_adapter", 4.0, thread={"preset": "e27", **cut})
-    log = run.log
-    sel = log["t"] >= run.marks["backspin"]
-    cfg = CueDetectorConfig(starts=run.cell.thread.starts, press_setpoint_n=10.0)
-    # drop_m is read within 40 ms of each spike: the "drop >= 2 mm within 40 ms".
-    a = analyze(log["t"][sel], log["fz"][sel], log["part_theta_rel"][sel], log["tool_z"][sel], cfg,
-                drop_window_s=0.04)
-    slip = run.extra["slip_deg"]
-    n_thread = sum(1 for i in range(run.cell.model.ngeom) if "ridge" in (run.cell.model.geom(i).name or ""))
-    return {"noslip": int(run.cell.model.opt.noslip_iterations), "thread_geoms": n_thread, "spikes": a.n_spikes,
-            "amplitudes_n": [s.amplitude_n for s in a.spikes], "drops_m": [s.drop_m for s in a.spikes],
-            "background_n": a.background_range_n, "slip_net_deg": float(abs(slip[-1] - slip[0])),
-            "slip_ptp_deg": float(np.ptp(slip))}
-
-
 def test_the_fast_model_keeps_the_clicks_and_the_grasp_of_the_full_one(monkeypatch):
-    fast = _clicks(monkeypatch, contact.FAST_GRASP_OPTIONS, dict(FAST_CUT))
-    full = _clicks(monkeypatch, contact.REFERENCE_GRASP_OPTIONS, FULL_CUT)
+    fast = backspin_clicks(monkeypatch, contact.FAST_GRASP_OPTIONS, {"preset": "e27", **FAST_CUT})
+    full = backspin_clicks(monkeypatch, contact.REFERENCE_GRASP_OPTIONS, {"preset": "e27", **FULL_CUT})
     print("fast", fast, "\nfull", full)
     # The comparison really ran two models: fewer iterations, fewer capsules (102 against 148:
     # the lead-in turn of each ridge is cut as finely as the full model's).
