@@ -87,12 +87,13 @@ GLOBAL_OPTIONS = {
 # removes the creep after the solve instead.
 #   with a noslip pass of 10 (every measurement before 2026-12-24): impratio 1 0.88° / 1.03°,
 #     3 0.11° / 0.41°, 5 0.02° / 0.29°, 10 0.32° / 0.50°; at impratio 5, 5 iterations 0.07° /
-#     0.26°, 4 0.16° / 0.38°, 3 2.15° / 2.34° (slips), 2 0.35° / 0.55°.
+#     0.26°, 4 0.16° / 0.38°, 3 2.15° / 2.34° (slips), 2 0.35° / 0.55°; 5 iterations again on
+#     f9f8ee9's code (the bulb with its root, the two-turn trees): 0.25° / 0.50°.
 #   without it (noslip 0): impratio 5 4.8° / 4.9° (creeps through every click), 20 1.2° / 1.3°,
 #     30 0.78° / 0.87°, 50 0.48° / 0.57°, 100 0.22° / 0.32°.
 # So the grasp is held by stiff friction rows alone: impratio 100, no noslip pass. The pass is
 # global in MuJoCo, so once the bulb is in the socket it also swept the ≈ 100–150 thread contacts
-# and was half of the episode's physics (204 µs per simulated ms with 5 iterations, 78 without:
+# and was half of the episode's physics (204 µs per simulated ms with 5 iterations, 77 without:
 # `bt-insert bench episode`). The impratio is global too: the thread's friction rows get as stiff,
 # which is what the noslip pass did to them (without either they creep, and the tool then drifted
 # less: a socket 1 mm / 1° off ended SUCCESS 2.06 mm off axis where the drift check caught it at

@@ -22,5 +22,5 @@ def test_the_bulb_insertion_sensed_at_the_wrist_ends_threaded(tmp_path, tree, se
     s = result.summary
     assert s["status"] == "SUCCESS", s.get("failure")
     assert s["outcome"] == "threaded" and s["true_success"], s["outcome_reasons"]
-    # measured at 5890cc1 (two turns): 0.15 mm / 0.23° (the wrist tree), the base sensor 0.14 mm / 0.22°
+    # measured at f9f8ee9 (two turns): 0.08 mm / 0.13° (the wrist tree), the base sensor 0.29 mm / 0.43°
     assert s["ground_truth"]["part_lateral_mm"] <= s["ground_truth"]["lateral_tolerance_mm"]
