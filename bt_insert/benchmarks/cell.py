@@ -8,7 +8,9 @@
 * **socket error grid** — lateral offset 0/1/2 mm × tilt 0/1/2°: cue detected, forward advance
   per turn against the lead, and where the part ended relative to the socket (passes: cue,
   advance within ± 5 % of the lead, part within 2 mm of the socket axis);
-* **grasp** — breakaway torque about the tool axis for each pad set.
+* **grasp** — breakaway torque about the tool axis for each pad set, and the bulb's twist in the
+  adapter over a 4-turn back-spin for each grasp of ``sim.contact.GRASP_SWEEP`` (the noslip pass
+  against stiff friction rows; the table in ``sim/contact.py``), with the clicks it kept.
 
 ``bt-insert bench cell [--grid] [--json]``.
 """
@@ -20,7 +22,8 @@ import time
 
 import numpy as np
 
-from .procedures import breakaway_torque_nm, misaligned_insertion, touching_socket
+from ..sim.contact import GRASP_SWEEP
+from .procedures import backspin_clicks, breakaway_torque_nm, misaligned_insertion, touching_socket
 from .timing import TickTimer
 
 
@@ -77,9 +80,20 @@ def grasp_report() -> dict:
     return {pads: round(breakaway_torque_nm(pads), 2) for pads in ("locking_adapter", "flat")}
 
 
+def grasp_twist() -> list[dict]:
+    rows = []
+    for options in GRASP_SWEEP:
+        c = backspin_clicks(options)
+        rows.append({"noslip_iterations": c["noslip"], "impratio": c["impratio"],
+                     "twist_net_deg": round(c["slip_net_deg"], 3), "twist_ptp_deg": round(c["slip_ptp_deg"], 3),
+                     "clicks": c["spikes"], "amplitudes_n": [round(x, 1) for x in c["amplitudes_n"]],
+                     "drops_mm": [round(x * 1e3, 2) for x in c["drops_m"]]})
+    return rows
+
+
 def run(grid: bool = False) -> dict:
     out = {"lambda": lambda_report(), "ticks": [tick_breakdown("mounted_body"), tick_breakdown("gripper")],
-           "breakaway_nm": grasp_report()}
+           "breakaway_nm": grasp_report(), "grasp_twist": grasp_twist()}
     if grid:
         out["socket_error_grid"] = socket_error_grid()
     return out
@@ -98,6 +112,12 @@ def report(out: dict) -> str:
             lines.append(f"  {name:12} {s['median_us']:10.1f} {s['p99_us']:8.1f} {s['per_tick_us']:12.1f}")
     lines.append("grasp breakaway torque about the tool axis: "
                  + ", ".join(f"{k} {v} N·m" for k, v in out["breakaway_nm"].items()))
+    lines.append("the bulb's twist in the adapter over 4 back-spin turns (net / peak to peak), and its clicks:")
+    for g in out["grasp_twist"]:
+        lines.append(f"  noslip {g['noslip_iterations']:2d}, impratio {g['impratio']:5.0f}: {g['twist_net_deg']:.2f}° / "
+                     f"{g['twist_ptp_deg']:.2f}°; {g['clicks']} clicks, {min(g['amplitudes_n'], default=0):.1f}–"
+                     f"{max(g['amplitudes_n'], default=0):.1f} N, drops {min(g['drops_mm'], default=0):.2f}–"
+                     f"{max(g['drops_mm'], default=0):.2f} mm")
     for row in out.get("socket_error_grid", []):
         lines.append(f"socket error {row['offset_mm']:.0f} mm / {row['tilt_deg']:.0f}°: cue {row['cue']}, "
                      f"engage {row['engage']}, advance/lead {row['advance_ratio']}, part {row['part_lateral_mm']} mm "

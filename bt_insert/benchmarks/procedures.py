@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from collections.abc import Mapping
 from typing import Any
 
 import mujoco
@@ -21,6 +22,7 @@ from ..sensing.analysis import CueAnalysis, analyze
 from ..sensing.cue import CueDetectorConfig
 from ..sim.angles import UnwrappedAngle
 from ..sim.arm_cell import ArmCell
+from ..sim.contact import grasp_options
 from ..backends.registry import build_backend, world_from_dict
 from ..skills import (BackspinUntilCue, DescendUntilForce, EngageTurns, GraspWithAdapter, MoveTo, Skill, SkillContext,
                       run_skill)
@@ -150,6 +152,28 @@ def bulb_backspin(pads: str = "locking_adapter", turns: float = 4.0, **world: An
     run.extra["slip_deg"] = np.array(slip.values)
     run.extra["swing_deg"] = np.array(slip.swing_deg)
     return run
+
+
+def backspin_clicks(grasp: Mapping[str, float] | None = None, thread: dict | None = None) -> dict:
+    """The bulb back-spun 4 turns (:func:`bulb_backspin`) with the grasp options *grasp*
+    (:func:`~bt_insert.sim.contact.grasp_options`; ``None``: the shipped ones) and the thread cut
+    *thread*: its clicks (each drop read within 40 ms of its spike, the "drop ≥ 2 mm within 40 ms"
+    of the cue's bands), the grasp's twist in the fingers (net and peak to peak), and what the
+    model really ran with."""
+    with grasp_options(grasp or {}):
+        run = bulb_backspin("locking_adapter", 4.0, **({"thread": thread} if thread else {}))
+    log = run.log
+    sel = log["t"] >= run.marks["backspin"]
+    cfg = CueDetectorConfig(starts=run.cell.thread.starts, press_setpoint_n=10.0)
+    a = analyze(log["t"][sel], log["fz"][sel], log["part_theta_rel"][sel], log["tool_z"][sel], cfg,
+                drop_window_s=0.04)
+    slip = run.extra["slip_deg"]
+    model = run.cell.model
+    return {"noslip": int(model.opt.noslip_iterations), "impratio": float(model.opt.impratio),
+            "thread_geoms": sum(1 for i in range(model.ngeom) if "ridge" in (model.geom(i).name or "")),
+            "spikes": a.n_spikes, "amplitudes_n": [s.amplitude_n for s in a.spikes],
+            "drops_m": [s.drop_m for s in a.spikes], "background_n": a.background_range_n,
+            "slip_net_deg": float(abs(slip[-1] - slip[0])), "slip_ptp_deg": float(np.ptp(slip))}
 
 
 def misaligned_insertion(offset_mm: float, tilt_deg: float) -> CellRun:

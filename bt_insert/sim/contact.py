@@ -22,6 +22,8 @@ ridges: geom A and B collide when ``(A.contype & B.conaffinity) or (B.contype & 
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 
@@ -81,16 +83,17 @@ GLOBAL_OPTIONS = {
 
 # The grasp under torsion (pads on the bulb while it is back-spun through four clicks). Measured
 # as the bulb's twist about its own axis in the fingers (swing-twist decomposition, so the
-# rocking of the bulb does not count), net / peak-to-peak over 4 back-spin turns, mujoco 4.1.0.
+# rocking of the bulb does not count), net / peak-to-peak over 4 back-spin turns, mujoco 4.1.0
+# (`bt-insert bench cell` measures GRASP_SWEEP below; docs/benchmarks/cell.json).
 # A soft friction row creeps at a rate proportional to its force times its regularisation; the
 # frictional impedance ratio (impratio) divides that regularisation, MuJoCo's noslip pass
 # removes the creep after the solve instead.
-#   with a noslip pass of 10 (every measurement before 2026-12-24): impratio 1 0.88° / 1.03°,
-#     3 0.11° / 0.41°, 5 0.02° / 0.29°, 10 0.32° / 0.50°; at impratio 5, 5 iterations 0.07° /
-#     0.26°, 4 0.16° / 0.38°, 3 2.15° / 2.34° (slips), 2 0.35° / 0.55°; 5 iterations again on
-#     f9f8ee9's code (the bulb with its root, the two-turn trees): 0.25° / 0.50°.
-#   without it (noslip 0): impratio 5 4.8° / 4.9° (creeps through every click), 20 1.2° / 1.3°,
-#     30 0.78° / 0.87°, 50 0.48° / 0.57°, 100 0.22° / 0.32°.
+#   with a noslip pass, on the bulb before its root (history, not re-run): 10 iterations at
+#     impratio 1 0.88° / 1.03°, 3 0.11° / 0.41°, 5 0.02° / 0.29°, 10 0.32° / 0.50°; at impratio 5,
+#     5 iterations 0.07° / 0.26°, 4 0.16° / 0.38°, 3 2.15° / 2.34° (slips), 2 0.35° / 0.55°.
+#   today's bulb (GRASP_SWEEP): the pass at 10 iterations 0.14° / 0.40°, at 5 0.25° / 0.50°
+#     (impratio 5); without it, impratio 5 4.79° / 4.87° (creeps through every click), 30 0.78° /
+#     0.87°, 50 0.48° / 0.57°, 100 0.23° / 0.32°.
 # So the grasp is held by stiff friction rows alone: impratio 100, no noslip pass. The pass is
 # global in MuJoCo, so once the bulb is in the socket it also swept the ≈ 100–150 thread contacts
 # and was half of the episode's physics (204 µs per simulated ms with 5 iterations, 77 without:
@@ -98,7 +101,8 @@ GLOBAL_OPTIONS = {
 # which is what the noslip pass did to them (without either they creep, and the tool then drifted
 # less: a socket 1 mm / 1° off ended SUCCESS 2.06 mm off axis where the drift check caught it at
 # 0.80 mm — tests/campaign/test_outcomes.py keeps that case). At 4 back-spin turns the clicks are
-# the full grasp's (4 of 4, filtered 31–35 N against 30–32 N, drops 2.9–3.2 mm against 2.5–3.6);
+# those of the pass (4 of 4, filtered 31.6–35.0 N against 30.0–32.3 at 5 iterations, 30.2–32.9
+# at 10; drops within 40 ms 2.8–3.0 mm against 2.4–3.3 and 2.4–3.0);
 # tests/cell/test_grasp_model_*.py compare the two on the back-spin and the whole insertion.
 #: The grasp every measurement before the stiff-friction grasp was made with; the tests compare against it.
 REFERENCE_GRASP_OPTIONS = {"noslip_iterations": 10, "impratio": 5.0}
@@ -109,3 +113,23 @@ GRASP_OPTIONS = {
     "noslip_iterations": 0,  # if set, only while the fingers are closed (the backend switches it)
     "impratio": 100.0,
 }
+
+#: The grasps `bt-insert bench cell` measures the twist of (the table above): the pass at 10 and 5
+#: iterations, then stiffer and stiffer friction rows without it.
+GRASP_SWEEP: tuple[Mapping[str, float], ...] = (
+    REFERENCE_GRASP_OPTIONS, {"noslip_iterations": 5, "impratio": 5.0},
+    *({"noslip_iterations": 0, "impratio": r} for r in (5.0, 30.0, 50.0, 100.0)),
+)
+
+
+@contextmanager
+def grasp_options(options: Mapping[str, float]) -> Iterator[None]:
+    """Cells built inside the block use *options* over :data:`GRASP_OPTIONS` (a measurement of
+    another grasp against the shipped one); the shipped options are back on leaving it."""
+    saved = dict(GRASP_OPTIONS)
+    GRASP_OPTIONS.update(options)
+    try:
+        yield
+    finally:
+        GRASP_OPTIONS.clear()
+        GRASP_OPTIONS.update(saved)

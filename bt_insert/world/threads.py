@@ -74,7 +74,7 @@ class ThreadSpec:
         max_chord_mm: Longest allowed capsule (chord of the helix) away from the lead-in; ``None``:
             :data:`BODY_CHORD_MM` (3 mm), or half the ridge radius on a thread smaller than that
             allows. The physics cost follows the capsule count; on the bulb's 12.35 mm ridge
-            radius a 6 mm chord sags 0.37 mm against 0.09 at 3 mm (``tests/cell/test_fast_model_*.py``).
+            radius a 6 mm chord sags 0.37 mm against 0.09 at 3 mm (``tests/cell/test_fast_model_clicks.py``).
         lead_in_turns: Turns at the ridge's lead-in end (the fixed part's mouth, the moving part's
             tip) cut at ``lead_in_chord_mm``: the click is those two ends passing, and the part
             rides on them while it is back-spun. 0 (the default): the whole ridge at ``max_chord_mm``.

@@ -13,17 +13,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from bt_insert.benchmarks.procedures import backspin_clicks
 from bt_insert.sim import contact
 from bt_insert.world.threads import FAST_CUT
 
-from .cell_runs import backspin_clicks
 
 FULL_CUT = {"max_chord_mm": 3.0, "lead_in_turns": 0.0}  # the shipped cut: 3 mm chords all along
 
 
-def test_the_fast_model_keeps_the_clicks_and_the_grasp_of_the_full_one(monkeypatch):
-    fast = backspin_clicks(monkeypatch, contact.FAST_GRASP_OPTIONS, {"preset": "e27", **FAST_CUT})
-    full = backspin_clicks(monkeypatch, contact.REFERENCE_GRASP_OPTIONS, {"preset": "e27", **FULL_CUT})
+def test_the_fast_model_keeps_the_clicks_and_the_grasp_of_the_full_one():
+    fast = backspin_clicks(contact.FAST_GRASP_OPTIONS, {"preset": "e27", **FAST_CUT})
+    full = backspin_clicks(contact.REFERENCE_GRASP_OPTIONS, {"preset": "e27", **FULL_CUT})
     print("fast", fast, "\nfull", full)
     # The comparison really ran two models: fewer iterations, fewer capsules (102 against 148:
     # the lead-in turn of each ridge is cut as finely as the full model's).

@@ -11,14 +11,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from bt_insert.benchmarks.procedures import backspin_clicks
 from bt_insert.sim import contact
 
-from .cell_runs import backspin_clicks
 
 
-def test_the_stiff_friction_grasp_keeps_the_clicks_and_the_grasp_of_the_reference_one(monkeypatch):
-    shipped = backspin_clicks(monkeypatch, dict(contact.GRASP_OPTIONS))
-    reference = backspin_clicks(monkeypatch, contact.REFERENCE_GRASP_OPTIONS)
+def test_the_stiff_friction_grasp_keeps_the_clicks_and_the_grasp_of_the_reference_one():
+    shipped = backspin_clicks(dict(contact.GRASP_OPTIONS))
+    reference = backspin_clicks(contact.REFERENCE_GRASP_OPTIONS)
     print("shipped", shipped, "\nreference", reference)
     # The comparison really ran two grasps: no noslip pass against 10 iterations.
     assert shipped["noslip"] == 0 < reference["noslip"] == contact.REFERENCE_GRASP_OPTIONS["noslip_iterations"]

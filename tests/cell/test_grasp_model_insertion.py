@@ -17,11 +17,9 @@ from ..cli_runs import TREES, RunDir, run_cli
 FAST_SETS = tuple(arg for key, value in FAST_CUT.items() for arg in ("--set", f"world.thread.{key}={value}"))
 
 
-def _insert(tmp_path, monkeypatch: pytest.MonkeyPatch, options: dict, *sets: str) -> dict:
+def _insert(tmp_path, options: dict, *sets: str) -> dict:
     out = tmp_path / "_".join(f"{key}{value}" for key, value in options.items())
-    with monkeypatch.context() as patch:
-        for key, value in options.items():
-            patch.setitem(contact.GRASP_OPTIONS, key, value)
+    with contact.grasp_options(options):
         code, _, err = run_cli("run", TREES / "bulb_insertion.yaml", "--out", out, "--quiet", *sets)
     summary = RunDir(code, "", err, out).summary
     assert code == 0, err
@@ -43,18 +41,18 @@ def _inserts_alike(cheap: dict, full: dict, lateral_mm: float, tilt_deg: float) 
     assert c["part_tilt_deg"] == pytest.approx(f["part_tilt_deg"], abs=tilt_deg)
 
 
-def test_the_stiff_friction_grasp_inserts_the_bulb_as_the_reference_one_does(tmp_path, monkeypatch):
+def test_the_stiff_friction_grasp_inserts_the_bulb_as_the_reference_one_does(tmp_path):
     # Measured: cue 17.101 s against 16.970 s; 0.29 mm / 0.43° off the socket's axis after the release
     # against 0.18 mm / 0.25°, both well inside the threaded tolerance (0.55 mm / 1.0°); so the fast
     # model's tolerances below.
-    shipped = _insert(tmp_path, monkeypatch, dict(contact.GRASP_OPTIONS))
-    _inserts_alike(shipped, _insert(tmp_path, monkeypatch, contact.REFERENCE_GRASP_OPTIONS), lateral_mm=0.25,
+    shipped = _insert(tmp_path, dict(contact.GRASP_OPTIONS))
+    _inserts_alike(shipped, _insert(tmp_path, contact.REFERENCE_GRASP_OPTIONS), lateral_mm=0.25,
                    tilt_deg=0.3)
 
 
-def test_the_fast_model_inserts_the_bulb_as_the_full_one_does(tmp_path, monkeypatch):
+def test_the_fast_model_inserts_the_bulb_as_the_full_one_does(tmp_path):
     # Measured: cue 17.078 s against 16.970 s; 0.14 mm / 0.14° off the socket's axis against
     # 0.18 mm / 0.25° (the coarser chords past the lead-in meet the bulb's root).
-    fast = _insert(tmp_path, monkeypatch, contact.FAST_GRASP_OPTIONS, *FAST_SETS)
-    _inserts_alike(fast, _insert(tmp_path, monkeypatch, contact.REFERENCE_GRASP_OPTIONS), lateral_mm=0.25,
+    fast = _insert(tmp_path, contact.FAST_GRASP_OPTIONS, *FAST_SETS)
+    _inserts_alike(fast, _insert(tmp_path, contact.REFERENCE_GRASP_OPTIONS), lateral_mm=0.25,
                    tilt_deg=0.3)
